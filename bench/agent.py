@@ -73,7 +73,7 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="100,000-transition buffers, fewer repetitions")
     args = parser.parse_args()
     capacity = 100_000 if args.quick else 1_000_000
-    default = make_config("redcrl", {"gamma": 0.9})  # gamma normally comes from the scenario
+    default = make_config("redcrl")
     set_cpu_threads(default, CPU)
     print(f"agent bench: torch {torch.__version__}, {torch.get_num_threads()} thread(s), "
           f"{platform.processor() or platform.machine()}")
@@ -89,7 +89,7 @@ def main() -> None:
     print(f"TD3 updates per second at batch 256 (default sizes, {n} updates each):")
     rates = {}
     for algo in PRESETS:
-        config = make_config(algo, {"batch_size": 256, "gamma": 0.9})
+        config = make_config(algo, {"batch_size": 256})
         rates[algo] = updates_per_s(config, n)
         print(f"  {algo:<10} {rates[algo]:8.1f} updates/s  ({config.network}, window {config.window})")
     paper_rate = updates_per_s(apply_overrides(paper_config("redcrl"), {"batch_size": 256}), 3)
@@ -98,11 +98,12 @@ def main() -> None:
 
     history = default.window
     iterations = 50 if args.quick else 200
-    mfte = measure("mfte", capacity, 512, history, OBS, ACT, iterations=iterations, progress=True)
-    uniform = measure("uniform", capacity, 512, history, OBS, ACT, iterations=iterations, progress=True)
+    returns = {"n_step": default.n_step, "gamma": default.gamma}
+    mfte = measure("mfte", capacity, 512, history, OBS, ACT, iterations=iterations, progress=True, **returns)
+    uniform = measure("uniform", capacity, 512, history, OBS, ACT, iterations=iterations, progress=True, **returns)
     verdict = "meets" if mfte.sample_update_ms <= REPLAY_TARGET_MS else "MISSES"
     print(f"MFTE sample + priority update: {mfte.sample_update_ms:.2f} ms mean, {mfte.sample_update_median_ms:.2f} ms "
-          f"median (batch 512, {mfte.transitions:,} transitions, N_o = {history}; {verdict} the <= "
+          f"median (batch 512, {mfte.transitions:,} transitions, N_o = {history}, {default.n_step}-step returns; {verdict} the <= "
           f"{REPLAY_TARGET_MS:.0f} ms target; uniform sampling in this run: {uniform.sample_update_median_ms:.2f} ms median)")
     copies = window_copy_bytes(history, OBS, ACT)
     print(f"bytes stored per transition: {mfte.bytes_per_slot:.1f} (MFTE), {uniform.bytes_per_slot:.1f} (uniform); "

@@ -15,6 +15,7 @@ import platform
 
 import numpy as np
 
+from redcrl_jsbsim.agent.config import AgentConfig
 from redcrl_jsbsim.agent.replay.benchmark import measure, window_copy_bytes
 
 TARGET_MS = 5.0
@@ -28,15 +29,16 @@ def main() -> None:
     parser.add_argument("--obs-dim", type=int, default=11)
     parser.add_argument("--act-dim", type=int, default=1)
     parser.add_argument("--iterations", type=int, default=200)
+    parser.add_argument("--n-step", type=int, default=AgentConfig.n_step, help="steps per return (agent default)")
     args = parser.parse_args()
 
     machine = platform.processor() or platform.machine()
     print(f"replay bench: capacity {args.capacity:,}, batch {args.batch}, history {args.history}, "
-          f"obs {args.obs_dim}, act {args.act_dim} (numpy {np.__version__}, {machine})")
+          f"obs {args.obs_dim}, act {args.act_dim}, {args.n_step}-step returns (numpy {np.__version__}, {machine})")
     results = {}
     for kind in ("uniform", "prioritized", "mfte"):
         results[kind] = measure(kind, args.capacity, args.batch, args.history, args.obs_dim, args.act_dim,
-                                iterations=args.iterations, progress=True)
+                                iterations=args.iterations, progress=True, n_step=args.n_step, gamma=AgentConfig.gamma)
     print(f"{'sampler':<12} {'transitions':>11} {'add (us/step)':>14} {'sample+update mean (ms)':>24} "
           f"{'median':>7} {'p95':>7} {'bytes/slot':>11}")
     for r in results.values():

@@ -1,5 +1,6 @@
 # The authors' reference hyper-parameters (REDCRML code, spec section 3 "Reference hyper-parameters").
-# Use with any preset:  python train.py --config configs/paper.yaml --algo redcrl --scenario lrgde_default
+# Use with any preset:  python train.py --config configs/paper.yaml --algo redcrl --scenario lrgde_paper
+# (lrgde_default with the paper's reward: its shaping discount 0.9 matches gamma below).
 # On a 2-core CPU one update of these networks takes ~0.5 s (bench/agent.py), so the project's defaults
 # (redcrl_jsbsim/agent/config.py) are CPU-sized instead; this file is for a GPU or a lot of patience.
 episodes: 1100
@@ -16,6 +17,7 @@ amsgrad: true
 weight_decay: 0.01
 gamma: 0.9
 tau: 0.01
+n_step: 1                  # one-step TD targets, as published
 policy_delay: 2
 target_noise: 0.1
 target_noise_clip: 0.2

@@ -50,10 +50,11 @@ curriculum:                      # ADT over R_det: from r_det_max_m down to miss
   r_det_max_m: 10000
   n_stages: 5
 
+# The project's reward, measured to train (README, Results); the paper's is in lrgde_paper.yaml.
 reward:
-  gamma: 0.9                     # shaping discount; keep it equal to the agent's gamma
-  basic: {success: 10.0, takeover: -1.0, failure: -1.0}
-  potential: {distance: 1.0, azimuth: 1.0, threat: 1.0}
+  gamma: 1.0                     # undiscounted shaping: with an agent gamma < 1 it also pays (1 - gamma) Phi a step [0.9]
+  basic: {success: 10.0, takeover: -1.0, failure: -10.0}   # a crash costs what a success pays [-1]
+  potential: {distance: 1.0, azimuth: 5.0, threat: 5.0, threat_range: influence}   # [1, 1, 1, sensor]
   events:                        # paper Table 1
     los_lock_in: 1.0
     approach: 1.0

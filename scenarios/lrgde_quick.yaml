@@ -43,9 +43,11 @@ sensor:
 mission:
   r_det_m: 1000
 
-curriculum:
-  r_det_max_m: 4000
-  n_stages: 3
+curriculum:                      # ADT 2000 -> 1000 m: both threats stay in play at every stage (README, Results)
+  r_det_max_m: 2000
+  n_stages: 2
 
-reward:
-  gamma: 0.9
+reward:                          # lrgde_default's (the project's, see there)
+  gamma: 1.0
+  basic: {success: 10.0, takeover: -1.0, failure: -10.0}
+  potential: {distance: 1.0, azimuth: 5.0, threat: 5.0, threat_range: influence}

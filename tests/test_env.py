@@ -124,7 +124,7 @@ def test_failure_inside_a_cutoff_radius(tmp_path: Path) -> None:
     _, steps = rollout(env, straight, seed=4)
     *before, (obs, reward, terminated, truncated, info) = steps
     assert info["reason"] == "threat" and info["threat_index"] == 0 and terminated and not truncated
-    assert info["reward_terms"]["basic"] == -1.0
+    assert info["reward_terms"]["basic"] == -10.0  # the scenario's failure reward (lrgde_quick: -10)
     snap = env.snapshot()
     threat = snap.threats[0]
     assert math.hypot(snap.uav_e_m - threat.e_m, snap.uav_n_m - threat.n_m) <= threat.cutoff_radius_m

@@ -37,6 +37,11 @@ def test_training_metrics_by_hand() -> None:
     assert m.lt == 5 and m.episodes == 10
     assert m.cpp == pytest.approx(after.mean()) and m.cps == pytest.approx(after.std())
     assert m.psr == pytest.approx(0.8) and m.vsr == pytest.approx(0.4) and m.final_dsr == pytest.approx(0.4)
+    assert m.lt_minutes is None and m.lt_updates is None  # no wall times or update counts given
+    timed = training_metrics(s, window=5, csr=0.8, wall_s=[30.0 * (i + 1) for i in range(10)],
+                             updates=[100 * i for i in range(10)])
+    assert timed.lt_minutes == pytest.approx(2.5) and timed.lt_updates == 400  # at the end of episode 5
+    assert training_metrics([1, 0] * 60, wall_s=[1.0] * 120, updates=[1] * 120).lt_minutes is None
 
 
 def test_a_run_that_never_converges_has_no_lt_cpp_cps_vsr() -> None:
@@ -57,14 +62,19 @@ def converged(lt: int) -> list[bool]:
 
 
 def test_training_table_shape_and_cells() -> None:
-    redcrl = [training_metrics(converged(100)), training_metrics(converged(120))]
+    minutes = [6.0 * (i + 1) for i in range(220)]  # 0.1 min per episode, in seconds
+    redcrl = [training_metrics(converged(100), wall_s=minutes, updates=range(220)),
+              training_metrics(converged(120), wall_s=minutes, updates=range(220))]
     td3 = [training_metrics(converged(200)), training_metrics([False] * 160)]
     table = training_table({"REDCRL": redcrl, "TD3": td3}, ait_ms={"REDCRL": [0.5, 0.7], "TD3": [0.2, 0.2]})
     lines = table.strip().splitlines()
     assert lines[0] == "|  | REDCRL | TD3 |"
     rows = {line.split(" | ")[0].lstrip("| "): line for line in lines[2:]}
-    assert list(rows) == ["LT (episodes)", "CPP", "CPS", "PSR", "VSR", "AIT", "seeds", "episodes"]
+    assert list(rows) == ["LT (episodes)", "minutes to LT", "updates to LT", "CPP", "CPS", "PSR", "VSR", "AIT",
+                          "seeds", "episodes"]
     assert "| 110 ± 10 |" in rows["LT (episodes)"]
+    assert "| 11.0 ± 1.0 |" in rows["minutes to LT"] and "| 109 ± 10 |" in rows["updates to LT"]
+    assert rows["minutes to LT"].endswith("| – |")  # TD3's runs carry no wall times here
     assert "200 ± 0 (1/2 reached CSR)" in rows["LT (episodes)"]
     assert "0.60 ± 0.10 ms" in rows["AIT"]
     assert "100% ± 0%" in rows["PSR"]

@@ -206,3 +206,46 @@ def test_bad_construction_names_the_field() -> None:
         SequenceReplay(100, 3, 1, history=0)
     with pytest.raises(ValueError, match="no transitions"):
         SequenceReplay(100, 3, 1).sample(4, np.random.default_rng(0))
+
+
+@pytest.mark.parametrize("kind", sorted(REPLAY_KINDS))
+def test_n_step_returns_sum_the_episode_and_stop_at_its_end(kind: str) -> None:
+    """n = 3, gamma = 0.5, written out by hand: sums stop at termination, truncation and the newest stored step."""
+    n, gamma, length = 3, 0.5, 4
+    buffer = REPLAY_KINDS[kind](100, 3, 1, history=length, n_step=n, gamma=gamma)
+    add_episode(buffer, 1, 5, end="terminated")
+    add_episode(buffer, 2, 4, end="truncated")
+    for t in range(3):  # episode 3 is still running: its newest stored step is t = 2
+        buffer.add(obs_of(3, t), act_of(3, t), float(30 + t), obs_of(3, t + 1), terminated=False, truncated=False)
+    ends = {1: (5, "terminated"), 2: (4, "truncated"), 3: (3, "running")}
+    batch = all_transitions(buffer)
+    assert len(batch.reward) == 12
+    for b in range(12):
+        episode, t = int(batch.obs_hist[b, -1, 0]), int(batch.obs_hist[b, -1, 1])
+        steps_stored, end = ends[episode]
+        k = min(n, steps_stored - t)
+        assert batch.n_steps[b] == k
+        assert batch.reward[b] == pytest.approx(sum(gamma**j * (10 * episode + t + j) for j in range(k)), abs=1e-5)
+        nobs, nact, nmask = expected_window(episode, t + k, length)
+        np.testing.assert_array_equal(batch.next_obs_hist[b], nobs)
+        np.testing.assert_array_equal(batch.next_act_hist[b], nact)
+        np.testing.assert_array_equal(batch.next_mask[b], nmask)
+        at_end = t + k == steps_stored
+        assert bool(batch.terminated[b]) == (at_end and end == "terminated")
+        assert bool(batch.truncated[b]) == (at_end and end == "truncated")
+        assert batch.reward.dtype == np.float32
+
+
+def test_one_step_returns_are_the_stored_step() -> None:
+    buffer = SequenceReplay(100, 3, 1, history=2)
+    add_episode(buffer, 1, 4)
+    batch = all_transitions(buffer)
+    assert (batch.n_steps == 1).all()
+    np.testing.assert_array_equal(batch.reward, 10 + batch.obs_hist[:, -1, 1])
+
+
+def test_n_step_returns_need_a_discount() -> None:
+    with pytest.raises(ConfigError, match="gamma"):
+        SequenceReplay(100, 3, 1, n_step=3)
+    with pytest.raises(ConfigError, match="n_step"):
+        SequenceReplay(100, 3, 1, n_step=0, gamma=0.9)

@@ -52,7 +52,7 @@ def batch(n: int, reward=0.0, terminated=0.0, truncated=0.0, weights=1.0, action
     obs = np.zeros((n, 1, 11), np.float32)
     return SimpleNamespace(
         obs_hist=obs, act_hist=np.zeros((n, 1, 1), np.float32), mask=np.ones((n, 1), bool),
-        action=full(action)[:, None], reward=full(reward), next_obs_hist=obs.copy(),
+        action=full(action)[:, None], reward=full(reward), n_steps=np.ones(n, np.int64), next_obs_hist=obs.copy(),
         next_act_hist=np.zeros((n, 1, 1), np.float32), next_mask=np.ones((n, 1), bool),
         terminated=full(terminated).astype(bool), truncated=full(truncated).astype(bool), weights=full(weights),
         indices=np.arange(n),
@@ -84,6 +84,13 @@ def test_y_is_r_on_termination_and_bootstraps_on_truncation():
     agent = hand_set()
     b = batch(4, reward=[1.0, 1.0, 1.0, -1.0], terminated=[1, 0, 0, 1], truncated=[0, 1, 0, 0])
     np.testing.assert_allclose(target(agent, b), [1.0, 1.0 + GAMMA, 1.0 + GAMMA, -1.0], rtol=0, atol=1e-7)
+
+
+def test_n_step_targets_bootstrap_with_gamma_to_the_steps_summed():
+    agent = hand_set()  # min Q' = 1.0
+    b = batch(3, reward=2.0, terminated=[0, 0, 1])
+    b.n_steps = np.array([1, 4, 4], np.int64)
+    np.testing.assert_allclose(target(agent, b), [2.0 + GAMMA, 2.0 + GAMMA**4, 2.0], rtol=0, atol=1e-6)
 
 
 def test_target_action_is_smoothed_clipped_and_kept_in_bounds():

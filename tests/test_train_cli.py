@@ -51,7 +51,8 @@ def test_bad_input_writes_nothing(tmp_path: Path, capsys: pytest.CaptureFixture[
         "bad_scenario": ["--algo", "td3", "--scenario", str(tmp_path / "nope.yaml")],
         "out_of_range": ["--algo", "td3", "--set", "gamma=1.5"],
         "zero_minutes": ["--algo", "td3", "--max-minutes", "0"],
-        "undiscounted_shaping": ["--algo", "td3", "--scenario", "lrgde_pursuit"],  # reward.gamma 1, no --set gamma
+        # reward.gamma 1 and the agent told to take the scenario's gamma
+        "undiscounted_shaping": ["--algo", "td3", "--scenario", "lrgde_pursuit", "--set", "gamma=null"],
     }[case]
     cfg.write_text({"unknown_algo_in_file": "algo: sac\n", "unknown_hyper_parameter": "learning_rate: 0.1\n",
                     "broken_yaml": "batch_size: [1, 2\n"}.get(case, "{}\n"))

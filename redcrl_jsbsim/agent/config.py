@@ -60,9 +60,13 @@ class AgentConfig:
     """Std of the Gaussian added to the target action (target policy smoothing); 0 disables."""
     target_noise_clip: float = 0.2
     """The target smoothing noise is clipped to +-this."""
-    gamma: float | None = None
-    """Discount per decision; None = the scenario's ``reward.gamma``, the one that keeps its potential shaping
-    policy-invariant (gamma Phi(s') - Phi(s) telescopes only under the same gamma) [0.9]."""
+    gamma: float | None = 0.99
+    """Discount per decision: 0.99 is a 10 s horizon at 0.1 s decisions, about the time a turn around a threat
+    takes. None = the scenario's ``reward.gamma``, the one that keeps its potential shaping policy-invariant
+    (gamma Phi(s') - Phi(s) telescopes only under the same gamma) [0.9]."""
+    n_step: int = 10
+    """Steps summed into each TD target's reward before bootstrapping (1 = TD3 as published) [1]. 10 (1 s):
+    a crash's cost reaches the decisions that could have avoided it ten times faster (README, Results)."""
     tau: float = 0.01
     """Soft target update rate."""
     lr_actor: float = 3e-4
@@ -115,16 +119,18 @@ class AgentConfig:
     """N_DSR, episodes in the DSR window."""
 
     # --- exploration ----------------------------------------------------------------
-    noise: NoiseKind = "adaptive_gaussian"
-    """Exploration noise added to the actor's action while training."""
-    noise_sigma: float = 0.5
-    """Initial std (Gaussian, adaptive Gaussian) or the OU step sigma (stationary std sigma / sqrt(theta (2 - theta))) [1.0]."""
-    noise_sigma_min: float = 0.05
+    noise: NoiseKind = "adaptive_ou"
+    """Exploration noise added to the actor's action while training [adaptive_gaussian]. Correlated: the n_z
+    autopilot settles in about 2.5 s, so independent per-step noise averages out before it moves the path."""
+    noise_sigma: float = 0.1
+    """Initial std (Gaussian, adaptive Gaussian) or the OU step sigma (stationary std sigma / sqrt(theta (2 - theta)),
+    0.32 at the defaults) [1.0]."""
+    noise_sigma_min: float = 0.01
     """Floor of the adaptive (Gaussian or OU) sigma [0.01]."""
     noise_decay: float = 1.01
     """Adaptive noises: sigma /= this after every episode [1.001]."""
-    ou_theta: float = 0.15
-    """OU mean-reversion rate per step: the correlation time is about 1/theta decisions."""
+    ou_theta: float = 0.05
+    """OU mean-reversion rate per step: the correlation time is about 1/theta decisions (2 s at the default)."""
 
     # --- training loop --------------------------------------------------------------
     update_every: int = 4
@@ -209,7 +215,7 @@ def apply_overrides(config: AgentConfig, overrides: dict[str, Any], source: str 
 def validate(config: AgentConfig, source: str | Path | None = None) -> None:
     """Ranges and combinations that would otherwise fail deep inside torch or the loop."""
     positive_ints = ("history_len", "lstm_hidden", "actor_lstm_layers", "critic_lstm_layers", "o1_hidden",
-                     "policy_delay", "batch_size", "buffer_size", "dsr_window",
+                     "policy_delay", "n_step", "batch_size", "buffer_size", "dsr_window",
                      "update_every", "updates_per_step", "checkpoint_every", "torch_threads")
     for name in positive_ints:
         if getattr(config, name) < 1:

@@ -11,15 +11,17 @@ from redcrl_jsbsim.scenario import Scenario
 
 
 def build_replay(config: AgentConfig, obs_dim: int, act_dim: int) -> SequenceReplay:
-    """The sampler ``config.replay`` names, holding windows of ``config.window`` steps."""
+    """The sampler ``config.replay`` names, holding windows of ``config.window`` steps, summing ``n_step`` returns."""
     args = (config.buffer_size, obs_dim, act_dim, config.window)
+    returns = {"n_step": config.n_step, "gamma": config.gamma}
     if config.replay == "uniform":
-        return SequenceReplay(*args)
+        return SequenceReplay(*args, **returns)
     if config.replay == "prioritized":
-        return PrioritizedReplay(*args, alpha=config.alpha, beta0=config.beta0, beta_increment=config.beta_increment)
+        return PrioritizedReplay(*args, alpha=config.alpha, beta0=config.beta0, beta_increment=config.beta_increment,
+                                 **returns)
     return MFTEReplay(*args, alpha=config.alpha, beta0=config.beta0, beta_increment=config.beta_increment,
                       weights=config.mfte_weights, k1=config.mfte_k1, k2=config.mfte_k2,
-                      curriculum_factor=config.mfte_lambda)
+                      curriculum_factor=config.mfte_lambda, **returns)
 
 
 def build_noise(config: AgentConfig, act_dim: int) -> ExplorationNoise:

@@ -3,7 +3,7 @@
 Every preset starts from the :class:`~redcrl_jsbsim.agent.config.AgentConfig`
 defaults and changes only the fields that make it that algorithm, so sizes,
 learning rates, noise and loop settings are shared and the comparison is about
-the parts. Exploration noise is the same decaying adaptive Gaussian for all.
+the parts. Exploration noise is the same decaying OU process for all.
 
 =========  =========  ===================  ==========================  ==========
 preset     network    update rule          replay                      curriculum

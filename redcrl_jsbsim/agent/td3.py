@@ -31,6 +31,7 @@ class TensorBatch(NamedTuple):
     mask: torch.Tensor
     action: torch.Tensor
     reward: torch.Tensor
+    n_steps: torch.Tensor
     next_obs_hist: torch.Tensor
     next_act_hist: torch.Tensor
     next_mask: torch.Tensor
@@ -60,17 +61,21 @@ def to_tensors(batch: Any, device: torch.device) -> TensorBatch:
 
     return TensorBatch(
         obs_hist=f(batch.obs_hist), act_hist=f(batch.act_hist), mask=b(batch.mask), action=f(batch.action),
-        reward=f(batch.reward), next_obs_hist=f(batch.next_obs_hist), next_act_hist=f(batch.next_act_hist),
+        reward=f(batch.reward), n_steps=f(batch.n_steps), next_obs_hist=f(batch.next_obs_hist), next_act_hist=f(batch.next_act_hist),
         next_mask=b(batch.next_mask), terminated=f(batch.terminated), weights=f(batch.weights),
     )
 
 
-def td_target(reward: torch.Tensor, terminated: torch.Tensor, next_q: Sequence[torch.Tensor], gamma: float) -> torch.Tensor:
-    """y = r + gamma * (1 - terminated) * min_i Q'_i; truncation is not termination and bootstraps."""
+def td_target(reward: torch.Tensor, terminated: torch.Tensor, next_q: Sequence[torch.Tensor],
+              discount: float | torch.Tensor) -> torch.Tensor:
+    """y = r + discount * (1 - terminated) * min_i Q'_i; truncation is not termination and bootstraps.
+
+    ``discount`` is gamma for one-step transitions, gamma ** n_steps per sample for n-step returns.
+    """
     q = next_q[0]
     for other in next_q[1:]:
         q = torch.minimum(q, other)
-    return reward + gamma * (1.0 - terminated) * q
+    return reward + discount * (1.0 - terminated) * q
 
 
 def smoothed_action(action: torch.Tensor, std: float, clip: float, generator: torch.Generator | None) -> torch.Tensor:
@@ -128,7 +133,10 @@ class TD3:
         next_action = smoothed_action(self.actor_target(b.next_obs_hist, b.next_act_hist, b.next_mask),
                                       self.config.target_noise, self.config.target_noise_clip, self.generator)
         next_q = [c(b.next_obs_hist, b.next_act_hist, b.next_mask, next_action) for c in self.critics_target]
-        return td_target(b.reward, b.terminated, next_q, self.config.gamma)
+        return td_target(b.reward, b.terminated, next_q, self._discount(b))
+
+    def _discount(self, b: TensorBatch) -> torch.Tensor:
+        return torch.pow(self.config.gamma, b.n_steps)  # type: ignore[arg-type]
 
     @torch.no_grad()
     def td_errors(self, batch: Any) -> np.ndarray:
@@ -136,7 +144,7 @@ class TD3:
         b = to_tensors(batch, self.device)
         next_action = self.actor_target(b.next_obs_hist, b.next_act_hist, b.next_mask)
         next_q = [c(b.next_obs_hist, b.next_act_hist, b.next_mask, next_action) for c in self.critics_target]
-        y = td_target(b.reward, b.terminated, next_q, self.config.gamma)
+        y = td_target(b.reward, b.terminated, next_q, self._discount(b))
         q = [c(b.obs_hist, b.act_hist, b.mask, b.action) for c in self.critics]
         return torch.stack([(qi - y).abs() for qi in q]).mean(0).cpu().numpy()
 

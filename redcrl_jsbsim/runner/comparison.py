@@ -64,11 +64,15 @@ def read_run(path: str | Path) -> RunRecord:
         successes = np.array([int(r["success_reported"]) == 1 for r in rows], dtype=bool)
         stage_dsr = np.array([float(r["dsr_stage"]) for r in rows])
         stages = np.array([int(r["stage"]) for r in rows])
+        wall_s = [float(r["wall_s"]) for r in rows]
+        updates = [int(r["updates"]) for r in rows]
     except (KeyError, TypeError, ValueError):
-        raise ConfigError(run.csv_file, "success_reported, dsr_stage, stage", "a number in every row") from None
+        raise ConfigError(run.csv_file, "success_reported, dsr_stage, stage, wall_s, updates",
+                          "a number in every row") from None
     window, csr = int(config.get("dsr_window", 50)), float(config.get("csr", 0.8))
+    metrics = training_metrics(successes, window, csr, wall_s, updates)
     return RunRecord(run.path, config["algo"], int(config.get("seed", 0)), str(config.get("scenario", "")),
-                     successes, stage_dsr, stages, training_metrics(successes, window, csr), window, csr)
+                     successes, stage_dsr, stages, metrics, window, csr)
 
 
 def group_by_algo(runs: Sequence[RunRecord]) -> dict[str, list[RunRecord]]:

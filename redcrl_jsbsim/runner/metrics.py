@@ -55,10 +55,16 @@ class TrainingMetrics(NamedTuple):
     psr: float
     vsr: float | None
     final_dsr: float
+    lt_minutes: float | None = None
+    """Training wall time at the end of episode LT (when the run's per-episode wall times are given)."""
+    lt_updates: int | None = None
+    """Learner updates made by the end of episode LT (when the run's per-episode counts are given)."""
 
 
-def training_metrics(successes: Sequence[bool] | np.ndarray, window: int = N_DSR, csr: float = CSR) -> TrainingMetrics:
-    """LT, CPP, CPS, PSR, VSR and the last DSR of one run's reported successes."""
+def training_metrics(successes: Sequence[bool] | np.ndarray, window: int = N_DSR, csr: float = CSR,
+                     wall_s: Sequence[float] | None = None, updates: Sequence[int] | None = None) -> TrainingMetrics:
+    """LT, CPP, CPS, PSR, VSR and the last DSR of one run's reported successes; with the per-episode
+    cumulative ``wall_s`` and ``updates`` of the run, also the minutes and updates it took to reach LT."""
     dsr = dsr_curve(successes, window)
     if dsr.size == 0:
         raise ValueError("training_metrics needs at least one episode")
@@ -72,6 +78,8 @@ def training_metrics(successes: Sequence[bool] | np.ndarray, window: int = N_DSR
         psr=float(dsr.max()),
         vsr=float(converged.min()) if converged is not None else None,
         final_dsr=float(dsr[-1]),
+        lt_minutes=float(wall_s[lt - 1]) / 60.0 if lt is not None and wall_s is not None else None,
+        lt_updates=int(updates[lt - 1]) if lt is not None and updates is not None else None,
     )
 
 

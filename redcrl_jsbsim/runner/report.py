@@ -27,10 +27,11 @@ def _number(digits: int, unit: str = "") -> Callable[[Aggregate], str]:
     return fmt
 
 
-def _cell(a: Aggregate, fmt: Callable[[Aggregate], str], converged_only: bool = False) -> str:
-    """A formatted aggregate; runs without the figure are "not reached" (converged-only) or "–"."""
+def _cell(a: Aggregate, fmt: Callable[[Aggregate], str], converged_only: bool = False, reached: int = 0) -> str:
+    """A formatted aggregate; runs without the figure are "not reached" (converged-only, and none of the
+    ``reached`` runs that reached CSR has it) or "–" (the figure was not recorded)."""
     if a.n == 0:
-        return "not reached" if converged_only else "–"
+        return "not reached" if converged_only and reached == 0 else "–"
     text = fmt(a)
     return f"{text} ({a.n}/{a.of} reached CSR)" if converged_only and a.n < a.of else text
 
@@ -38,6 +39,8 @@ def _cell(a: Aggregate, fmt: Callable[[Aggregate], str], converged_only: bool = 
 #: (row title, metric field, formatter, only defined for converged runs)
 _TRAINING_ROWS: tuple[tuple[str, str, Callable[[Aggregate], str], bool], ...] = (
     ("LT (episodes)", "lt", _number(0), True),
+    ("minutes to LT", "lt_minutes", _number(1), True),
+    ("updates to LT", "lt_updates", _number(0), True),
     ("CPP", "cpp", _rate, True),
     ("CPS", "cps", _number(4), True),
     ("PSR", "psr", _rate, False),
@@ -66,8 +69,9 @@ def training_table(
     """Table 2: one column per algorithm; rows LT, CPP, CPS, PSR, VSR, AIT, seeds and episodes."""
     _require(runs, "training_table")
     labels = list(runs)
+    reached = {label: _metric(runs[label], "lt").n for label in labels}
     rows = [
-        [title] + [_cell(_metric(runs[label], field), fmt, converged) for label in labels]
+        [title] + [_cell(_metric(runs[label], field), fmt, converged, reached[label]) for label in labels]
         for title, field, fmt, converged in _TRAINING_ROWS
     ]
     if ait_ms is not None:

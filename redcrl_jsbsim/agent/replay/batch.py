@@ -24,17 +24,19 @@ class SequenceBatch(NamedTuple):
     action: np.ndarray
     """(B, act_dim) float32, the action taken at the window's last step."""
     reward: np.ndarray
-    """(B,) float32."""
+    """(B,) float32: r_t, or with n-step returns sum_k gamma^k r_t+k over the ``n_steps`` steps."""
+    n_steps: np.ndarray
+    """(B,) int64, steps in ``reward`` (1 for one-step transitions): the target bootstraps with gamma ** n_steps."""
     next_obs_hist: np.ndarray
-    """(B, L, obs_dim) float32, the window one step later (ends at the next observation)."""
+    """(B, L, obs_dim) float32, the window ``n_steps`` steps later (ends at the observation bootstrapped from)."""
     next_act_hist: np.ndarray
     """(B, L, act_dim) float32; its last entry is ``action``."""
     next_mask: np.ndarray
     """(B, L) bool."""
     terminated: np.ndarray
-    """(B,) bool: the MDP ended (no bootstrap)."""
+    """(B,) bool: the MDP ended at the last step summed (no bootstrap)."""
     truncated: np.ndarray
-    """(B,) bool: cut off by a time limit (bootstrap)."""
+    """(B,) bool: cut off by a time limit at the last step summed (bootstrap)."""
     weights: np.ndarray
     """(B,) float32 importance-sampling weights, ones for uniform sampling."""
     indices: np.ndarray

@@ -75,10 +75,12 @@ def measure(
     iterations: int = 200,
     seed: int = 0,
     progress: bool = False,
+    n_step: int = 1,
+    gamma: float | None = None,
 ) -> ReplayBench:
-    """Fill a ``kind`` buffer to capacity (it wraps once) and time sample + priority update."""
+    """Fill a ``kind`` buffer to capacity (it wraps once) and time sample (with ``n_step`` returns) + priority update."""
     rng = np.random.default_rng(seed)
-    buffer = REPLAY_KINDS[kind](capacity, obs_dim, act_dim, history)
+    buffer = REPLAY_KINDS[kind](capacity, obs_dim, act_dim, history, n_step=n_step, gamma=gamma)
     add_s = fill(buffer, capacity, episode_len, rng, progress)
     for _ in range(5):  # warm caches and allocator
         batch = buffer.sample(batch_size, rng)

@@ -92,9 +92,11 @@ class MFTEReplay(PrioritizedReplay):
         k2: float = 1.0,
         curriculum_factor: float = 0.5,
         eps: float = 1e-6,
+        n_step: int = 1,
+        gamma: float | None = None,
     ) -> None:
         super().__init__(capacity, obs_dim, act_dim, history, alpha=alpha, beta0=beta0,
-                         beta_increment=beta_increment, eps=eps)
+                         beta_increment=beta_increment, eps=eps, n_step=n_step, gamma=gamma)
         weights = tuple(float(w) for w in weights)
         if len(weights) != 3 or not all(np.isfinite(w) and w >= 0 for w in weights) or sum(weights) <= 0:
             raise ConfigError(None, "weights", f"three finite weights >= 0 with a positive sum, got {weights!r}")

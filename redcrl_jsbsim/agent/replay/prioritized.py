@@ -49,8 +49,10 @@ class PrioritizedReplay(SequenceReplay):
         beta0: float = 0.4,
         beta_increment: float = 1e-4,
         eps: float = 1e-6,
+        n_step: int = 1,
+        gamma: float | None = None,
     ) -> None:
-        super().__init__(capacity, obs_dim, act_dim, history)
+        super().__init__(capacity, obs_dim, act_dim, history, n_step=n_step, gamma=gamma)
         for name, value in (("alpha", alpha), ("beta0", beta0), ("beta_increment", beta_increment)):
             if not np.isfinite(value) or value < 0:
                 raise ConfigError(None, name, f"a finite number >= 0, got {value!r}")

@@ -21,6 +21,15 @@ histories of the up to N_o - 1 transitions after it. A transition whose window
 would reach back into an overwritten frame stops being sampleable at that moment
 (it is at most N_o - 2 steps from being overwritten itself).
 
+N-step returns. With ``n_step`` = n > 1 a sampled transition's reward is the
+discounted sum r_t + gamma r_t+1 + ... over up to n steps of its own episode,
+read from the following frames by index like the windows (nothing extra is
+stored). The sum stops early at the episode's end or at the newest stored step
+of an unfinished one; ``n_steps`` says how many steps it holds, the next windows
+end after the last of them, and ``terminated`` / ``truncated`` are that last
+step's flags, so the learner bootstraps with gamma ** n_steps unless the episode
+terminated inside the sum. n = 1 is the plain one-step transition.
+
 ``capacity`` counts frames, i.e. transitions plus one final observation per
 stored episode.
 """
@@ -46,16 +55,22 @@ class SequenceReplay:
 
     kind = "uniform"
 
-    def __init__(self, capacity: int, obs_dim: int, act_dim: int, history: int = 1) -> None:
-        for name, value, low in (("obs_dim", obs_dim, 1), ("act_dim", act_dim, 1), ("history", history, 1)):
+    def __init__(self, capacity: int, obs_dim: int, act_dim: int, history: int = 1, *,
+                 n_step: int = 1, gamma: float | None = None) -> None:
+        for name, value, low in (("obs_dim", obs_dim, 1), ("act_dim", act_dim, 1), ("history", history, 1),
+                                 ("n_step", n_step, 1)):
             if not isinstance(value, (int, np.integer)) or value < low:
                 raise ConfigError(None, name, f"an integer >= {low}, got {value!r}")
+        if n_step > 1 and (gamma is None or not 0.0 < gamma <= 1.0):
+            raise ConfigError(None, "gamma", f"a discount in (0, 1] to sum {n_step}-step returns with, got {gamma!r}")
         if not isinstance(capacity, (int, np.integer)) or capacity < history + 2:
             raise ConfigError(None, "capacity", f"an integer >= history + 2 = {history + 2}, got {capacity!r}")
         self.capacity = int(capacity)
         self.obs_dim = int(obs_dim)
         self.act_dim = int(act_dim)
         self.history = int(history)
+        self.n_step = int(n_step)
+        self.gamma = None if gamma is None else float(gamma)
         c = self.capacity
         self._obs = np.zeros((c, self.obs_dim), dtype=np.float32)
         self._action = np.zeros((c, self.act_dim), dtype=np.float32)
@@ -179,22 +194,48 @@ class SequenceReplay:
         newest = self._head - 1
         return newest - (newest - slots) % self.capacity
 
+    def _returns(self, position: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(n-step discounted reward, steps summed, position of the last step summed) per sampled transition."""
+        c = self.capacity
+        slots = position % c
+        reward = self._reward[slots].astype(np.float64)
+        last = position.copy()
+        steps = np.ones(position.shape, dtype=np.int64)
+        going = ~(self._terminated[slots] | self._truncated[slots])
+        scale = 1.0
+        for k in range(1, self.n_step):
+            scale *= self.gamma  # type: ignore[operator]
+            step = position + k
+            going &= step <= self._head - 2  # the newest frame is always an observation, never a transition
+            s = step[going] % c
+            reward[going] += scale * self._reward[s]
+            last[going] = step[going]
+            steps[going] += 1
+            going[going] = ~(self._terminated[s] | self._truncated[s])
+        return reward.astype(np.float32), steps, last
+
     def _assemble(self, slots: np.ndarray, weights: np.ndarray) -> SequenceBatch:
         position = self._positions(slots)
         first = self._episode_start[slots]
         now = gather_windows(self._obs, self._action, position, first, self.history)
-        nxt = gather_windows(self._obs, self._action, position + 1, first, self.history)
+        if self.n_step == 1:
+            reward, steps, last = self._reward[slots], np.ones(slots.shape, dtype=np.int64), position
+        else:
+            reward, steps, last = self._returns(position)
+        end = last % self.capacity
+        nxt = gather_windows(self._obs, self._action, last + 1, first, self.history)
         return SequenceBatch(
             obs_hist=now.obs,
             act_hist=now.act,
             mask=now.mask,
             action=self._action[slots],
-            reward=self._reward[slots],
+            reward=reward,
+            n_steps=steps,
             next_obs_hist=nxt.obs,
             next_act_hist=nxt.act,
             next_mask=nxt.mask,
-            terminated=self._terminated[slots],
-            truncated=self._truncated[slots],
+            terminated=self._terminated[end],
+            truncated=self._truncated[end],
             weights=weights,
             indices=slots,
         )
