@@ -95,8 +95,10 @@ class AgentConfig:
     """Transitions kept in the replay buffer."""
     alpha: float = 0.3
     """Priority exponent of P(i) = p_i^alpha / sum p^alpha."""
-    beta0: float = 0.1
-    """Initial importance-sampling exponent, annealed to 1."""
+    beta0: float = 1.0
+    """Initial importance-sampling exponent, annealed to 1 [0.1]. 1: the sampling bias is corrected from the
+    first update. At an update every 4 steps the authors' 0.1 reaches 1 only after ~60 episodes, and until
+    then MFTE's skew steered REDCRL into long orbits (README, Results)."""
     beta_increment: float = 1e-4
     """Added to beta after each sample() call."""
     mfte_weights: tuple[float, float, float] = (1 / 3, 1 / 3, 1 / 3)
