@@ -1,7 +1,8 @@
 """The TD3 update rule over history windows; DDPG/RDPG are its one-critic, undelayed, unsmoothed case.
 
 One update: clipped double-Q target with target policy smoothing, y = r on
-termination only (a time-limit truncation still bootstraps), importance-weighted
+termination only (a time-limit truncation still bootstraps), bootstrapping with
+gamma ** n_steps after the n-step reward the replay summed, importance-weighted
 critic loss, actor updated by the deterministic policy gradient every
 ``policy_delay`` critic updates, then Polyak-averaged targets. The update
 returns |TD| per sampled transition so a prioritized or MFTE buffer can re-score
