@@ -1,7 +1,7 @@
 """Train an agent (REDCRL or a baseline) on a scenario; every run gets its own directory.
 
     python train.py --algo redcrl --scenario scenarios/lrgde_quick.yaml --episodes 300 --seed 0
-    python train.py --config configs/paper.yaml --algo redcrl --seed 1      # flags override the file
+    python train.py --config configs/paper.yaml --algo redcrl --scenario lrgde_paper --seed 1  # flags override the file
     python train.py --resume runs/redcrl_lrgde_quick_seed0 --episodes 600    # continue where it stopped
     python train.py --algo td3 --episodes 1000 --max-minutes 15              # a wall-time budget
 

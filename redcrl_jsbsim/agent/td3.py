@@ -62,8 +62,9 @@ def to_tensors(batch: Any, device: torch.device) -> TensorBatch:
 
     return TensorBatch(
         obs_hist=f(batch.obs_hist), act_hist=f(batch.act_hist), mask=b(batch.mask), action=f(batch.action),
-        reward=f(batch.reward), n_steps=f(batch.n_steps), next_obs_hist=f(batch.next_obs_hist), next_act_hist=f(batch.next_act_hist),
-        next_mask=b(batch.next_mask), terminated=f(batch.terminated), weights=f(batch.weights),
+        reward=f(batch.reward), n_steps=f(batch.n_steps), next_obs_hist=f(batch.next_obs_hist),
+        next_act_hist=f(batch.next_act_hist), next_mask=b(batch.next_mask), terminated=f(batch.terminated),
+        weights=f(batch.weights),
     )
 
 

@@ -86,7 +86,7 @@ class Trainer:
             if sc.reward.gamma >= 1.0:
                 self.env.close()
                 raise ConfigError(sc.source, "reward.gamma", "below 1 for an agent without its own gamma: this "
-                                  "scenario's shaping is undiscounted, so set the agent's (--set gamma=0.95)")
+                                  "scenario's shaping is undiscounted, so set the agent's (--set gamma=0.99)")
             config = dataclasses.replace(config, gamma=sc.reward.gamma)
         self.config = config
         self.scenario = str(Path(sc.source).resolve()) if sc.source is not None else str(scenario)

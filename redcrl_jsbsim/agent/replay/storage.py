@@ -194,10 +194,10 @@ class SequenceReplay:
         newest = self._head - 1
         return newest - (newest - slots) % self.capacity
 
-    def _returns(self, position: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(n-step discounted reward, steps summed, position of the last step summed) per sampled transition."""
+    def _returns(self, slots: np.ndarray, position: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(n-step discounted reward, steps summed, position of the last step summed) per sampled transition;
+        n = 1 gives the stored reward itself (float32 -> float64 -> float32 is exact)."""
         c = self.capacity
-        slots = position % c
         reward = self._reward[slots].astype(np.float64)
         last = position.copy()
         steps = np.ones(position.shape, dtype=np.int64)
@@ -218,10 +218,7 @@ class SequenceReplay:
         position = self._positions(slots)
         first = self._episode_start[slots]
         now = gather_windows(self._obs, self._action, position, first, self.history)
-        if self.n_step == 1:
-            reward, steps, last = self._reward[slots], np.ones(slots.shape, dtype=np.int64), position
-        else:
-            reward, steps, last = self._returns(position)
+        reward, steps, last = self._returns(slots, position)
         end = last % self.capacity
         nxt = gather_windows(self._obs, self._action, last + 1, first, self.history)
         return SequenceBatch(
