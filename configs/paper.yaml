@@ -7,8 +7,9 @@ episodes: 1100
 history_len: 15            # N_o, best in the paper's Fig. 10 (MLP presets act on the current step only)
 hidden: [256, 256, 256, 256]
 lstm_hidden: 128
-actor_lstm_layers: 2
-critic_lstm_layers: 4
+actor_lstm_layers: 4       # the authors' Bi-LSTM over the relative observations has 4 layers in the actor and the
+critic_lstm_layers: 4      # critics; their separate 2-layer LSTM over the action history is not built here: this
+                           # project's BLPN feeds the previous action into the same Bi-LSTM (README, "differs")
 o1_hidden: 128             # not given by the authors
 lr_actor: 1.0e-5
 lr_critic: 1.0e-4
@@ -34,6 +35,8 @@ noise: adaptive_gaussian
 noise_sigma: 1.0
 noise_sigma_min: 0.01
 noise_decay: 1.001
-update_every: 1            # Algorithm 3's k is not given by the authors
-max_grad_norm: 0.0         # the authors do not clip gradients
+update_every: 100          # the authors' code learns every 100 decisions (learn_eps=100)
+max_grad_norm: 0.0         # the authors clip by value, not by norm:
+grad_clip_value: 100.0     # clip_grad_value_(..., 100)
+noise_reset_every: 200     # the authors restart the noise at sigma_0 every 200 episodes (noise_eps=200)
 preact_penalty: 0.0         # not in the authors' code

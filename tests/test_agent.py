@@ -98,3 +98,18 @@ def test_exploration_noise_is_seeded_bounded_and_off_by_default() -> None:
     assert np.isclose(actions[0], 1.0).any() and np.isclose(actions[0], -1.0).any()  # sigma 2: clipped often
     assert not np.allclose(actions[0], greedy)
     assert actions[0].dtype == np.float32
+
+
+def test_paper_config_file_loads_with_the_authors_code_values():
+    import yaml
+
+    from redcrl_jsbsim.agent.presets import make_config
+    from redcrl_jsbsim.paths import PROJECT_ROOT
+
+    path = PROJECT_ROOT / "configs" / "paper.yaml"
+    values = yaml.safe_load(path.read_text())
+    values.pop("episodes")
+    config = make_config("redcrl", values, path)
+    assert (config.actor_lstm_layers, config.critic_lstm_layers, config.lstm_hidden) == (4, 4, 128)
+    assert (config.update_every, config.grad_clip_value, config.max_grad_norm) == (100, 100.0, 0.0)
+    assert (config.noise, config.noise_reset_every, config.noise_decay) == ("adaptive_gaussian", 200, 1.001)

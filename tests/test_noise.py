@@ -32,6 +32,18 @@ def test_adaptive_gaussian_divides_sigma_per_episode_down_to_the_floor() -> None
     assert fast.sigma == 0.2
 
 
+@pytest.mark.parametrize("kind", [DecayingGaussianNoise, DecayingOUNoise])
+def test_adaptive_sigma_restarts_every_reset_every_episodes(kind) -> None:
+    noise = kind(1, sigma=0.8, sigma_min=0.01, decay=2.0, reset_every=3)
+    sigmas = []
+    for _ in range(7):
+        noise.end_episode()
+        sigmas.append(noise.sigma)
+    assert sigmas == [0.4, 0.2, 0.8, 0.4, 0.2, 0.8, 0.4]
+    with pytest.raises(ConfigError, match="noise_reset_every"):
+        kind(1, reset_every=-1)
+
+
 def test_ou_is_correlated_with_the_stationary_std_and_resets_to_mu() -> None:
     noise = OrnsteinUhlenbeckNoise(1, sigma=0.2, theta=0.15)
     rng = np.random.default_rng(0)

@@ -187,3 +187,13 @@ def test_solves_a_one_step_bandit(n_critics, delay, noise):
     with torch.no_grad():
         chosen = agent.actor(torch.zeros(1, 1, 11), torch.zeros(1, 1, 1), torch.ones(1, 1, dtype=torch.bool)).item()
     assert chosen == pytest.approx(0.4, abs=0.08)
+
+
+@pytest.mark.parametrize("clip_value, expected", [(0.0, [3.0, -4.0]), (0.5, [0.5, -0.5])])
+def test_gradients_are_clipped_by_value_when_asked(clip_value, expected):
+    agent = hand_set(critics=((2.0, 0.0),), grad_clip_value=clip_value)
+    params = list(agent.critics.parameters())
+    for p, g in zip(params, (3.0, -4.0)):
+        p.grad = torch.tensor(g)
+    agent._clip(params)
+    assert [float(p.grad) for p in params] == expected

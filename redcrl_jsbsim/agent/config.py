@@ -84,7 +84,9 @@ class AgentConfig:
     preact_penalty: float = 1e-2
     """Weight of mean(z^2) on the actor's pre-tanh output in the actor loss: keeps it out of saturation; 0 disables [0]."""
     max_grad_norm: float = 10.0
-    """Gradient norm clip for actor and critics; 0 disables."""
+    """Gradient norm clip for actor and critics; 0 disables [0]."""
+    grad_clip_value: float = 0.0
+    """Clip every gradient element to +-this before the norm clip (``clip_grad_value_``); 0 disables [100]."""
     batch_size: int = 64
     """Transitions per update [512]. 64: a BLPN update takes ~14 ms at 64 and ~18 ms at 128 on this CPU."""
 
@@ -131,6 +133,8 @@ class AgentConfig:
     """Floor of the adaptive (Gaussian or OU) sigma [0.01]."""
     noise_decay: float = 1.01
     """Adaptive noises: sigma /= this after every episode [1.001]."""
+    noise_reset_every: int = 0
+    """Adaptive noises: sigma restarts from ``noise_sigma`` every this many episodes; 0 = never [200]."""
     ou_theta: float = 0.05
     """OU mean-reversion rate per step: the correlation time is about 1/theta decisions (2 s at the default)."""
 
@@ -222,7 +226,7 @@ def validate(config: AgentConfig, source: str | Path | None = None) -> None:
     for name in positive_ints:
         if getattr(config, name) < 1:
             raise ConfigError(source, name, f"an integer >= 1, got {getattr(config, name)}")
-    for name in ("rescore_every", "learning_starts", "o1_dim"):
+    for name in ("rescore_every", "learning_starts", "o1_dim", "noise_reset_every"):
         if getattr(config, name) < 0:
             raise ConfigError(source, name, f"an integer >= 0, got {getattr(config, name)}")
     if not config.hidden or any(h < 1 for h in config.hidden):
@@ -235,7 +239,7 @@ def validate(config: AgentConfig, source: str | Path | None = None) -> None:
     for name in ("lr_actor", "lr_critic", "alpha", "noise_decay"):
         if getattr(config, name) <= 0.0:
             raise ConfigError(source, name, f"a number > 0, got {getattr(config, name)}")
-    for name in ("target_noise", "target_noise_clip", "weight_decay", "preact_penalty", "max_grad_norm", "beta0", "beta_increment",
+    for name in ("target_noise", "target_noise_clip", "weight_decay", "preact_penalty", "max_grad_norm", "grad_clip_value", "beta0", "beta_increment",
                  "noise_sigma", "noise_sigma_min", "ou_theta", "mfte_k1", "mfte_k2", "mfte_lambda"):
         if getattr(config, name) < 0.0:
             raise ConfigError(source, name, f"a number >= 0, got {getattr(config, name)}")

@@ -107,17 +107,21 @@ class OrnsteinUhlenbeckNoise(ExplorationNoise):
 class SigmaDecay:
     """Mixin for a noise class: sigma is divided by ``decay`` after every episode, down to ``sigma_min``.
 
-    The authors' adaptive schedule (1.0 -> 0.01, / 1.001 per episode). Put it first in the bases so its
+    The authors' adaptive schedule (1.0 -> 0.01, / 1.001 per episode), restarted from the initial sigma every
+    ``reset_every`` episodes when that is > 0 (the authors' code: every 200). Put it first in the bases so its
     ``end_episode`` and state hooks wrap the noise's own.
     """
 
     _DECAY_STATE = ("sigma_start", "episodes")
 
-    def _init_decay(self, sigma_min: float, decay: float) -> None:
+    def _init_decay(self, sigma_min: float, decay: float, reset_every: int) -> None:
         self.sigma_min = _non_negative("noise_sigma_min", sigma_min)
         if not np.isfinite(decay) or decay < 1.0:
             raise ConfigError(None, "noise_decay", f"a factor >= 1 (sigma is divided by it), got {decay!r}")
+        if isinstance(reset_every, bool) or not isinstance(reset_every, int) or reset_every < 0:
+            raise ConfigError(None, "noise_reset_every", f"an integer >= 0 (0 = never), got {reset_every!r}")
         self.decay = float(decay)
+        self.reset_every = reset_every
         self._sigma_start = self._sigma  # type: ignore[attr-defined]
         self._episodes = 0
 
@@ -125,7 +129,8 @@ class SigmaDecay:
         super().end_episode()  # type: ignore[misc]
         self._episodes += 1
         # Closed form rather than repeated division: sigma depends on the episode count only.
-        self._sigma = max(self.sigma_min, self._sigma_start / self.decay**self._episodes)
+        since_reset = self._episodes % self.reset_every if self.reset_every else self._episodes
+        self._sigma = max(self.sigma_min, self._sigma_start / self.decay**since_reset)
 
     def state_dict(self) -> dict[str, Any]:
         return {**super().state_dict(), "sigma_start": self._sigma_start, "episodes": self._episodes}  # type: ignore[misc]
@@ -142,9 +147,10 @@ class DecayingGaussianNoise(SigmaDecay, GaussianNoise):
     kind = "adaptive_gaussian"
     _STATE = ("sigma", *SigmaDecay._DECAY_STATE)
 
-    def __init__(self, act_dim: int, sigma: float = 1.0, sigma_min: float = 0.01, decay: float = 1.001) -> None:
+    def __init__(self, act_dim: int, sigma: float = 1.0, sigma_min: float = 0.01, decay: float = 1.001,
+                 reset_every: int = 0) -> None:
         super().__init__(act_dim, sigma)
-        self._init_decay(sigma_min, decay)
+        self._init_decay(sigma_min, decay, reset_every)
 
 
 class DecayingOUNoise(SigmaDecay, OrnsteinUhlenbeckNoise):
@@ -158,9 +164,9 @@ class DecayingOUNoise(SigmaDecay, OrnsteinUhlenbeckNoise):
     _STATE = ("sigma", "x", *SigmaDecay._DECAY_STATE)
 
     def __init__(self, act_dim: int, sigma: float = 0.2, theta: float = 0.15, sigma_min: float = 0.01,
-                 decay: float = 1.001) -> None:
+                 decay: float = 1.001, reset_every: int = 0) -> None:
         super().__init__(act_dim, sigma, theta)
-        self._init_decay(sigma_min, decay)
+        self._init_decay(sigma_min, decay, reset_every)
 
 
 #: Noise class by the name used in configs (``AgentConfig.noise``).

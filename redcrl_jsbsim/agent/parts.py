@@ -31,8 +31,10 @@ def build_noise(config: AgentConfig, act_dim: int) -> ExplorationNoise:
     if config.noise == "ou":
         return OrnsteinUhlenbeckNoise(act_dim, config.noise_sigma, config.ou_theta)
     if config.noise == "adaptive_ou":
-        return DecayingOUNoise(act_dim, config.noise_sigma, config.ou_theta, config.noise_sigma_min, config.noise_decay)
-    return DecayingGaussianNoise(act_dim, config.noise_sigma, config.noise_sigma_min, config.noise_decay)
+        return DecayingOUNoise(act_dim, config.noise_sigma, config.ou_theta, config.noise_sigma_min, config.noise_decay,
+                               config.noise_reset_every)
+    return DecayingGaussianNoise(act_dim, config.noise_sigma, config.noise_sigma_min, config.noise_decay,
+                                 config.noise_reset_every)
 
 
 def build_curriculum(config: AgentConfig, scenario: Scenario) -> DetectionCurriculum:

@@ -198,6 +198,8 @@ class TD3:
         return float(loss.detach())
 
     def _clip(self, params: list[nn.Parameter]) -> None:
+        if self.config.grad_clip_value > 0:
+            nn.utils.clip_grad_value_(params, self.config.grad_clip_value, foreach=True)
         if self.config.max_grad_norm > 0:
             nn.utils.clip_grad_norm_(params, self.config.max_grad_norm, foreach=True)
 
