@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import hashlib
-import importlib.util
+import importlib
 from pathlib import Path
 from types import ModuleType
 
@@ -18,11 +18,8 @@ SMALL = {"hidden": [16, 16], "lstm_hidden": 8, "o1_hidden": 8, "history_len": 4,
 
 
 def load_script(name: str) -> ModuleType:
-    """train.py / evaluate.py from the repository root as modules (they are scripts, not package modules)."""
-    spec = importlib.util.spec_from_file_location(name, PROJECT_ROOT / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    """The command behind train.py / evaluate.py (``redcrl_jsbsim.commands.<name>``), to call in process."""
+    return importlib.import_module(f"redcrl_jsbsim.commands.{name}")
 
 
 def set_flags(overrides: dict) -> list[str]:

@@ -2,19 +2,14 @@
 
 from __future__ import annotations
 
-import importlib.util
 import math
 
 import pytest
 
+from redcrl_jsbsim.commands import evaluate
 from redcrl_jsbsim.env import LRGDEEnv
 from redcrl_jsbsim.guidance import ScriptedGuidance
-from redcrl_jsbsim.paths import PROJECT_ROOT
 from redcrl_jsbsim.runner import EpisodeResult, format_summary, run_episodes, summarize
-
-_spec = importlib.util.spec_from_file_location("evaluate", PROJECT_ROOT / "evaluate.py")
-evaluate = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(evaluate)
 
 
 class CountingObserver:

@@ -1,0 +1,187 @@
+"""Evaluate a policy on a scenario: success rate, failure reasons, mean time to success.
+
+    python evaluate.py --policy scripted --scenario scenarios/lrgde_default.yaml --episodes 100 --seed 0
+    python evaluate.py --checkpoint runs/redcrl_lrgde_quick_seed0 --scenario lrgde_quick --episodes 100
+    python evaluate.py --checkpoint RUN_DIR --scenario lrgde_default --threat-sweep 5..10   # paper Table 4
+    python evaluate.py --runs runs/redcrl_* runs/td3_* --test-episodes 100   # Tables 2, 3, 5 + DSR plot
+
+Episode i uses seed ``--seed + i``. Bad input (a broken scenario file, an
+unknown aircraft, ...) prints ``error: <file>: <field>: <expected>`` and exits
+with status 2. Extend it through :func:`build_parser` (new flags),
+:func:`make_policy` (new policy kinds) and :func:`make_observers` (recorders,
+links).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from redcrl_jsbsim.agent.agent import Agent, resolve_device, set_cpu_threads
+from redcrl_jsbsim.atomic import write_atomically
+from redcrl_jsbsim.cli import positive_int
+from redcrl_jsbsim.env import LRGDEEnv
+from redcrl_jsbsim.errors import ConfigError
+from redcrl_jsbsim.guidance import RandomPolicy, ScriptedGuidance
+from redcrl_jsbsim.paths import PROJECT_ROOT
+from redcrl_jsbsim.runner import EpisodeObserver, EpisodeResult, Policy, format_summary, iter_episodes, summarize
+from redcrl_jsbsim.runner.comparison import write_comparison
+from redcrl_jsbsim.runner.sweep import parse_range, sweep_table, threat_sweep
+
+POLICIES = ("scripted", "pursuit", "random", "checkpoint")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--policy", choices=POLICIES, default=None,
+                        help="which policy acts: scripted guidance, pursuit (the scripted law without threat avoidance), "
+                             "random, or a checkpoint (default: checkpoint with --checkpoint, else scripted)")
+    parser.add_argument("--checkpoint", metavar="PATH", default=None,
+                        help="trained agent: a run directory, RUN_DIR/ckpt or a .pt file (implies --policy checkpoint)")
+    parser.add_argument("--device", choices=("cpu", "auto", "cuda"), default="cpu",
+                        help="where a checkpoint policy runs (default: cpu, where AIT is reported)")
+    parser.add_argument("--threat-sweep", metavar="LOW..HIGH", default=None,
+                        help="repeat the evaluation for each number of threats, e.g. 5..10 (paper Table 4)")
+    parser.add_argument("--runs", nargs="+", metavar="RUN_DIR", default=None,
+                        help="compare training runs instead: Tables 2 and 5, DSR plot (and Table 3 with --test-episodes)")
+    parser.add_argument("--test-episodes", type=int, default=0, metavar="N",
+                        help="with --runs: test each run's checkpoint on N episodes for Table 3 and AIT (default: 0)")
+    parser.add_argument("--out", metavar="DIR", default=None,
+                        help="where --runs writes its tables and plot (default: runs/comparison) and "
+                             "--threat-sweep its table (only when given)")
+    parser.add_argument("--scenario", default="scenarios/lrgde_default.yaml",
+                        help="scenario YAML file or a name in scenarios/ (default: %(default)s)")
+    parser.add_argument("--episodes", type=positive_int, default=100, help="number of episodes (default: 100)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the first episode (default: 0)")
+    parser.add_argument("--aircraft", default=None, help="override the scenario's aircraft")
+    parser.add_argument("--n-threats", type=int, default=None, help="override the scenario's number of threats")
+    parser.add_argument("--r-det-m", type=float, default=None, help="override the detection range R_det (m)")
+    parser.add_argument("--record", metavar="DIR", default=None,
+                        help="save every episode to DIR/episode_<i>_seed_<s>.npz (replay: python -m redcrl_jsbsim.replay)")
+    parser.add_argument("--mavlink", metavar="ENDPOINT", default=None,
+                        help="stream live to a ground station, e.g. udpout:127.0.0.1:14550 (QGroundControl)")
+    parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    return parser
+
+
+
+def make_env(args: argparse.Namespace) -> LRGDEEnv:
+    return LRGDEEnv(args.scenario, aircraft=args.aircraft)
+
+
+def reset_options(args: argparse.Namespace) -> dict[str, Any]:
+    options: dict[str, Any] = {}
+    if args.n_threats is not None:
+        options["n_threats"] = args.n_threats
+    if args.r_det_m is not None:
+        options["r_det_m"] = args.r_det_m
+    return options
+
+
+def make_policy(args: argparse.Namespace, env: LRGDEEnv) -> Policy:
+    if args.policy == "scripted":
+        return ScriptedGuidance.for_env(env)
+    if args.policy == "pursuit":
+        return ScriptedGuidance.pursuit_for_env(env)
+    if args.policy == "checkpoint":
+        if args.checkpoint is None:
+            raise ConfigError(None, "--checkpoint", "a checkpoint path for --policy checkpoint")
+        agent = Agent.from_checkpoint(args.checkpoint, resolve_device(args.device),
+                                      obs_dim=env.observation_space.shape[0], act_dim=env.action_space.shape[0])
+        set_cpu_threads(agent.config, agent.device)
+        return agent
+    return RandomPolicy(env.action_space, seed=args.seed)
+
+
+def make_observers(args: argparse.Namespace, env: LRGDEEnv) -> list[EpisodeObserver]:
+    observers: list[EpisodeObserver] = []
+    if args.record is None and args.mavlink is None:
+        return observers
+    from redcrl_jsbsim.export.mavlink_transport import parse_endpoint
+    from redcrl_jsbsim.export.observers import EpisodeRecorder, MavlinkObserver
+
+    endpoint = parse_endpoint(args.mavlink) if args.mavlink is not None else None  # fail before creating anything
+    if args.record is not None:
+        observers.append(EpisodeRecorder(args.record, options=reset_options(args)))
+    if endpoint is not None:
+        from redcrl_jsbsim.export.mavlink_link import MavlinkLink
+
+        observers.append(MavlinkObserver(MavlinkLink(endpoint)))
+    return observers
+
+
+def describe(args: argparse.Namespace, env: LRGDEEnv) -> str:
+    sc = env.scenario
+    return (f"policy {args.policy} on {sc.name} ({sc.source}), aircraft {env.flight.spec.name}, "
+            f"{args.episodes} episodes, seeds {args.seed}..{args.seed + args.episodes - 1}")
+
+
+def out_dir(args: argparse.Namespace) -> Path:
+    return Path(args.out) if args.out else PROJECT_ROOT / "runs" / "comparison"
+
+
+def compare_runs(args: argparse.Namespace) -> int:
+    """--runs: the paper's tables and DSR plot from training run directories."""
+    text, md, png = write_comparison(args.runs, out_dir(args), args.test_episodes, resolve_device(args.device),
+                                     progress=not args.no_progress)
+    print(text)
+    print(f"wrote {md} and {png}")
+    return 0
+
+
+def sweep(args: argparse.Namespace, env: LRGDEEnv, policy: Policy) -> int:
+    """--threat-sweep: SR per number of threats (paper Table 4), printed and written to OUT/threat_sweep.md."""
+    counts = parse_range(args.threat_sweep)
+    options = {k: v for k, v in reset_options(args).items() if k != "n_threats"}
+    table = sweep_table(threat_sweep(env, policy, counts, args.episodes, args.seed, options, not args.no_progress))
+    print(table)
+    if args.out:
+        try:
+            path = write_atomically(Path(args.out) / "threat_sweep.md", lambda f: f.write(table.encode()))
+        except OSError as exc:
+            raise ConfigError(args.out, "--out", f"a writable directory ({exc.strerror or exc})") from None
+        print(f"wrote {path}")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    if args.policy is None:
+        args.policy = "checkpoint" if args.checkpoint else "scripted"
+    results: list[EpisodeResult] = []
+    env = None
+    try:
+        if (args.runs or args.threat_sweep is not None) and (args.record or args.mavlink):
+            mode = "--runs" if args.runs else "--threat-sweep"
+            raise ConfigError(None, "--record/--mavlink", f"a plain evaluation; {mode} does not record or stream")
+        if args.runs:
+            return compare_runs(args)
+        if args.threat_sweep is not None:
+            parse_range(args.threat_sweep)  # a malformed range fails before any simulation
+        env = make_env(args)
+        policy = make_policy(args, env)
+        if args.threat_sweep is not None:
+            return sweep(args, env, policy)
+        observers = make_observers(args, env)
+        print(describe(args, env), flush=True)
+        for result in iter_episodes(env, policy, args.episodes, args.seed, options=reset_options(args),
+                                    observers=observers, progress=not args.no_progress):
+            results.append(result)
+    except ConfigError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"interrupted after {len(results)} episodes", file=sys.stderr)
+        if not results:
+            return 130
+    finally:
+        if env is not None:
+            env.close()
+    print(format_summary(summarize(results)))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
