@@ -18,3 +18,11 @@ def register_envs() -> None:
 
 
 register_envs()
+
+
+def load_policy(path, device="cpu"):
+    """A trained policy from a policy file (``policies/*.pt``) or a run's checkpoint, with ``reset()`` and
+    ``act(obs, info)``; see :mod:`redcrl_jsbsim.policy` (imported on first use: torch is heavy)."""
+    from redcrl_jsbsim.policy import load_policy as _load
+
+    return _load(path, device)

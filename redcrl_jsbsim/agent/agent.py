@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 import torch
 
-from redcrl_jsbsim.agent.checkpoint import load_checkpoint
+from redcrl_jsbsim.agent.checkpoint import POLICY_FORMAT, load_checkpoint
 from redcrl_jsbsim.agent.config import AgentConfig, apply_overrides
 from redcrl_jsbsim.agent.history import ActingHistory
 from redcrl_jsbsim.agent.networks import build_actor, build_critic
@@ -107,12 +107,18 @@ class Agent:
     @classmethod
     def from_checkpoint(cls, path: str | Path, device: torch.device, obs_dim: int | None = None,
                         act_dim: int | None = None) -> Agent:
-        """The trained agent of a checkpoint (acting deterministically), checked against the env's sizes."""
-        state = load_checkpoint(path, obs_dim=obs_dim, act_dim=act_dim)
+        """The trained agent of a checkpoint or a policy file (acting deterministically), checked against the
+        env's sizes. A policy file restores the actor only: enough to act, not to go on learning."""
+        state = load_checkpoint(path, obs_dim=obs_dim, act_dim=act_dim, policy_ok=True)
         config = apply_overrides(AgentConfig(), state["config"], f"{path} (config)")
         agent = cls(config, state["obs_dim"], state["act_dim"], device, seed=0)
+        policy_file = state["format"] == POLICY_FORMAT
         try:
-            agent.load_state_dict(state["agent"])
-        except (KeyError, RuntimeError, ValueError) as exc:
-            raise ConfigError(path, "agent", f"network weights matching the checkpoint's config ({exc})") from None
+            if policy_file:
+                agent.learner.actor.load_state_dict(state["actor"])
+            else:
+                agent.load_state_dict(state["agent"])
+        except (KeyError, RuntimeError, ValueError, TypeError) as exc:
+            field = "actor" if policy_file else "agent"
+            raise ConfigError(path, field, f"network weights matching the file's config ({exc})") from None
         return agent

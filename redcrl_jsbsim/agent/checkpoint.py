@@ -20,11 +20,14 @@ import torch
 from redcrl_jsbsim.errors import ConfigError
 
 FORMAT = "redcrl_jsbsim.checkpoint"
+POLICY_FORMAT = "redcrl_jsbsim.policy"
+"""A trained policy alone (:mod:`redcrl_jsbsim.policy`): the actor's weights, its config and a model card."""
 VERSION = 1
 CHECKPOINT_DIR = "ckpt"
 CHECKPOINT_FILE = "latest.pt"
 _NDARRAY = "__ndarray__"
 REQUIRED_KEYS = ("format", "version", "algo", "obs_dim", "act_dim", "config", "agent")
+POLICY_KEYS = ("format", "version", "algo", "obs_dim", "act_dim", "config", "actor", "card")
 
 
 def _encode(value: Any) -> Any:
@@ -65,24 +68,29 @@ def resolve(path: str | Path) -> Path:
     return path / CHECKPOINT_DIR / CHECKPOINT_FILE
 
 
-def write_checkpoint(handle: BinaryIO, state: dict[str, Any]) -> None:
+def write_checkpoint(handle: BinaryIO, state: dict[str, Any], kind: str = FORMAT) -> None:
     """Serialise ``state`` into an open binary file and fsync it.
 
     Callers pass this to :func:`redcrl_jsbsim.atomic.write_atomically`
     (temp file + os.replace), so a checkpoint on disk is always complete; the
-    fsync makes the rename safe against a crash too.
+    fsync makes the rename safe against a crash too. ``kind`` is FORMAT (a run's checkpoint) or
+    POLICY_FORMAT (a policy file).
     """
-    missing = [k for k in REQUIRED_KEYS if k not in {"format", "version"} and k not in state]
+    required = POLICY_KEYS if kind == POLICY_FORMAT else REQUIRED_KEYS
+    missing = [k for k in required if k not in {"format", "version"} and k not in state]
     if missing:
         raise ValueError(f"checkpoint state lacks {missing}")
-    torch.save(_encode({"format": FORMAT, "version": VERSION, **state}), handle)
+    torch.save(_encode({"format": kind, "version": VERSION, **state}), handle)
     handle.flush()
     os.fsync(handle.fileno())
 
 
 def load_checkpoint(path: str | Path, *, algo: str | None = None, obs_dim: int | None = None,
-                    act_dim: int | None = None) -> dict[str, Any]:
-    """Read and check a checkpoint; ``algo`` / ``obs_dim`` / ``act_dim`` are what the caller needs it to be."""
+                    act_dim: int | None = None, policy_ok: bool = False) -> dict[str, Any]:
+    """Read and check a checkpoint; ``algo`` / ``obs_dim`` / ``act_dim`` are what the caller needs it to be.
+
+    ``policy_ok``: a policy file (POLICY_FORMAT, no learner state) is accepted too (acting needs no more).
+    """
     file = resolve(path)
     if not file.is_file():
         raise ConfigError(file, None, "an existing checkpoint file (a run directory, RUN_DIR/ckpt or a .pt file "
@@ -92,11 +100,13 @@ def load_checkpoint(path: str | Path, *, algo: str | None = None, obs_dim: int |
     except Exception as exc:  # corrupt zip, truncated file, disallowed pickle global...
         reason = str(exc).splitlines()[0][:200] if str(exc) else type(exc).__name__
         raise ConfigError(file, None, f"a checkpoint written by train.py; it could not be read ({reason})") from None
-    if not isinstance(raw, dict) or raw.get("format") != FORMAT:
-        raise ConfigError(file, "format", f"{FORMAT!r} (a checkpoint written by train.py)")
+    formats = (FORMAT, POLICY_FORMAT) if policy_ok else (FORMAT,)
+    if not isinstance(raw, dict) or raw.get("format") not in formats:
+        raise ConfigError(file, "format", " or ".join(map(repr, formats)) + " (a file written by train.py"
+                                          + (" or redcrl_jsbsim.policy)" if policy_ok else ")"))
     if raw.get("version") != VERSION:
         raise ConfigError(file, "version", f"{VERSION}, got {raw.get('version')!r}")
-    for key in REQUIRED_KEYS:
+    for key in POLICY_KEYS if raw["format"] == POLICY_FORMAT else REQUIRED_KEYS:
         if key not in raw:
             raise ConfigError(file, key, "present in the checkpoint (incomplete file)")
     for key, want in (("algo", algo), ("obs_dim", obs_dim), ("act_dim", act_dim)):

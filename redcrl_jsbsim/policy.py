@@ -1,0 +1,89 @@
+"""Trained policies as small files: export one from a run, load it to act.
+
+A policy file holds the actor's weights, the agent config that built it and a
+model card (algorithm, scenario, aircraft, seed, episodes, wall time), and no
+replay buffer, critics or optimiser state: a few hundred kB where the run's
+checkpoint is tens of MB. It is read with ``torch.load(weights_only=True)``
+like the checkpoints, and ``evaluate.py --checkpoint FILE`` takes it as it
+takes a run directory.
+
+    python -m redcrl_jsbsim.policy runs/redcrl_lrgde_quick_seed0 policies/redcrl_lrgde_quick.pt
+
+    import redcrl_jsbsim
+    policy = redcrl_jsbsim.load_policy("policies/redcrl_lrgde_quick.pt")
+    policy.reset(); action = policy.act(obs, info)
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+import torch
+
+from redcrl_jsbsim.agent.agent import Agent, resolve_device
+from redcrl_jsbsim.agent.checkpoint import POLICY_FORMAT, load_checkpoint, write_checkpoint
+from redcrl_jsbsim.atomic import write_atomically
+from redcrl_jsbsim.errors import ConfigError
+from redcrl_jsbsim.scenario import load_scenario
+
+
+def policy_state(checkpoint: str | Path) -> dict[str, Any]:
+    """What a policy file holds, taken from a training checkpoint (a run directory or its .pt file)."""
+    state = load_checkpoint(checkpoint)
+    run, progress = state.get("run", {}), state.get("progress", {})
+    if "scenario" not in run or "seed" not in run:
+        raise ConfigError(checkpoint, "run", "the scenario and seed of the run (a checkpoint written by train.py)")
+    scenario = load_scenario(run["scenario"])
+    card = {"algo": state["algo"], "scenario": scenario.name, "scenario_source": str(run["scenario"]),
+            "aircraft": scenario.aircraft, "seed": int(run["seed"]), "episodes": int(progress.get("episode", 0)),
+            "env_steps": int(progress.get("env_steps", 0)), "wall_s": float(progress.get("wall_s", 0.0)),
+            "updates": int(state["agent"]["learner"]["updates"])}
+    return {"algo": state["algo"], "obs_dim": state["obs_dim"], "act_dim": state["act_dim"],
+            "config": state["config"], "actor": state["agent"]["learner"]["actor"], "card": card}
+
+
+def export_policy(checkpoint: str | Path, out: str | Path) -> dict[str, Any]:
+    """Write the policy file of ``checkpoint`` to ``out`` (atomically); returns its model card."""
+    state = policy_state(checkpoint)
+    write_atomically(out, lambda f: write_checkpoint(f, state, kind=POLICY_FORMAT))
+    return state["card"]
+
+
+def read_card(path: str | Path) -> dict[str, Any]:
+    """The model card of a policy file."""
+    state = load_checkpoint(path, policy_ok=True)
+    if state["format"] != POLICY_FORMAT:
+        raise ConfigError(path, "format", f"{POLICY_FORMAT!r} (a policy file, not a run's checkpoint)")
+    return state["card"]
+
+
+def load_policy(path: str | Path, device: str | torch.device = "cpu") -> Agent:
+    """A trained policy (a policy file, or a run's checkpoint) ready to act: ``reset()`` per episode, then
+    ``act(obs, info)`` per step, deterministic (no exploration noise)."""
+    device = resolve_device(device) if isinstance(device, str) else device
+    return Agent.from_checkpoint(path, device)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m redcrl_jsbsim.policy",
+                                     description="Export a trained run's policy as a small weights-only file.")
+    parser.add_argument("checkpoint", help="a run directory, RUN_DIR/ckpt or a checkpoint .pt file")
+    parser.add_argument("out", type=Path, help="the policy file to write (e.g. policies/redcrl_lrgde_quick.pt)")
+    args = parser.parse_args(argv)
+    try:
+        if args.out.is_dir():
+            raise ConfigError(args.out, None, "a file path for the policy, not a directory")
+        card = export_policy(args.checkpoint, args.out)
+    except ConfigError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    print(f"wrote {args.out} ({args.out.stat().st_size / 1024:.0f} kB): " +
+          ", ".join(f"{k} {v}" for k, v in card.items()))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
