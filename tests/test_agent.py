@@ -27,6 +27,7 @@ EXPECTED = {  # preset: (actor, critics, policy delay, target smoothing, replay,
     "td3_blpn": (BLPNActor, 2, 2, True, SequenceReplay, False, None),
     "td3_amfer": (MLPActor, 2, 2, True, MFTEReplay, True, 1 / 3),
     "redcrl": (BLPNActor, 2, 2, True, MFTEReplay, True, 1 / 3),
+    "redcrl_uniform": (BLPNActor, 2, 2, True, SequenceReplay, True, None),
 }
 
 

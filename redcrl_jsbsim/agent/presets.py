@@ -16,7 +16,12 @@ dcrl       MLP        TD3                  MFTE: LV + DV (no IV)       fixed
 td3_blpn   BLPN       TD3                  uniform                     fixed
 td3_amfer  MLP        TD3                  MFTE: LV + DV + IV          ADT
 redcrl     BLPN       TD3                  MFTE: LV + DV + IV          ADT
+redcrl_u   BLPN       TD3                  uniform                     ADT
 =========  =========  ===================  ==========================  ==========
+
+``redcrl_u`` (``redcrl_uniform``) is a control, not one of the paper's algorithms: REDCRL with MFTE
+replaced by uniform replay, so that a comparison with ``redcrl`` isolates MFTE's own effect from ADT's
+(with ``beta0 = 1`` MFTE's importance weights make the critic's expected gradient uniform replay's).
 
 DCRL (Ren et al. 2018, "Self-paced prioritized curriculum learning with
 coverage penalty") prioritises by a self-paced function of |TD| plus a coverage
@@ -45,12 +50,14 @@ PRESETS: dict[str, dict[str, Any]] = {
     "td3_blpn": {"network": "blpn", **_PLAIN},
     "td3_amfer": {**_MLP, "replay": "mfte", "curriculum": "adt"},
     "redcrl": {"network": "blpn", "replay": "mfte", "curriculum": "adt"},
+    "redcrl_uniform": {"network": "blpn", "replay": "uniform", "curriculum": "adt"},
 }
 
 #: How tables and plots name each preset (the paper's spelling).
 DISPLAY_NAMES: dict[str, str] = {
     "ddpg": "DDPG", "td3": "TD3", "rdpg": "RDPG", "rtd3": "RTD3", "dcrl": "DCRL",
     "td3_blpn": "TD3+BLPN", "td3_amfer": "TD3+AMFER", "redcrl": "REDCRL",
+    "redcrl_uniform": "REDCRL (uniform replay)",
 }
 
 #: Table 5's ablation cases in the paper's order: (preset, has BLPN, has AMFER).
