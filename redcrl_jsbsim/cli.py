@@ -4,6 +4,14 @@ from __future__ import annotations
 
 import argparse
 
+from redcrl_jsbsim import __version__
+
+
+def add_version(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
+    """``--version``: print the program name and the package version, exit 0."""
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    return parser
+
 
 def positive_int(text: str) -> int:
     """argparse type: an integer >= 1, with the usual 'invalid value' message otherwise."""

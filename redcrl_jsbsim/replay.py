@@ -3,6 +3,7 @@
     python -m redcrl_jsbsim.replay runs/eval/episode_00000_seed_0.npz --acmi out/ep0.zip.acmi --plot out/ep0.png
     python -m redcrl_jsbsim.replay EPISODE --mavlink udpout:127.0.0.1:14550 --speed 4
     python -m redcrl_jsbsim.replay EPISODE --verify
+    redcrl-replay EPISODE --verify          # the same, installed as a console command
 
 Episodes come from ``python evaluate.py ... --record DIR``. Without an action
 flag it prints what the file holds. Every argument is checked before
@@ -17,13 +18,15 @@ import os
 import sys
 from pathlib import Path
 
+from redcrl_jsbsim.cli import add_version
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.export.acmi import TEXT_SUFFIX, ZIP_SUFFIX, write_acmi
 from redcrl_jsbsim.export.recording import Recording, load_recording
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="python -m redcrl_jsbsim.replay", description=__doc__.split("\n\n")[0])
+def build_parser(prog: str | None = None) -> argparse.ArgumentParser:
+    """The replay arguments; ``prog`` defaults to the program's name (``redcrl-replay`` once installed)."""
+    parser = argparse.ArgumentParser(prog=prog, description=__doc__.split("\n\n")[0])
     parser.add_argument("episode", help="episode file (.npz) written by evaluate.py --record")
     parser.add_argument("--acmi", metavar="OUT",
                         help=f"write Tacview ACMI 2.2: OUT ends in {TEXT_SUFFIX} (text) or {ZIP_SUFFIX} (zipped)")
@@ -36,7 +39,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--verify", action="store_true",
                         help="re-simulate from seed and actions and report the largest deviation (must be 0)")
     parser.add_argument("--no-progress", action="store_true", help="hide the progress bar of a MAVLink replay")
-    return parser
+    return add_version(parser)
 
 
 def check_arguments(args: argparse.Namespace) -> None:
@@ -105,8 +108,8 @@ def run(args: argparse.Namespace) -> int:
     return status
 
 
-def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+def main(argv: list[str] | None = None, prog: str | None = None) -> int:
+    args = build_parser(prog).parse_args(argv)
     try:
         return run(args)
     except ConfigError as exc:
@@ -121,4 +124,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(prog="python -m redcrl_jsbsim.replay"))

@@ -21,11 +21,11 @@ from typing import Any
 
 from redcrl_jsbsim.agent.agent import Agent, resolve_device, set_cpu_threads
 from redcrl_jsbsim.atomic import write_atomically
-from redcrl_jsbsim.cli import positive_int
+from redcrl_jsbsim.cli import add_version, positive_int
 from redcrl_jsbsim.env import LRGDEEnv
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.guidance import RandomPolicy, ScriptedGuidance
-from redcrl_jsbsim.paths import PROJECT_ROOT
+from redcrl_jsbsim.paths import RUNS_DIR
 from redcrl_jsbsim.runner import EpisodeObserver, EpisodeResult, Policy, format_summary, iter_episodes, summarize
 from redcrl_jsbsim.runner.comparison import write_comparison
 from redcrl_jsbsim.runner.sweep import parse_range, sweep_table, threat_sweep
@@ -51,7 +51,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--out", metavar="DIR", default=None,
                         help="where --runs writes its tables and plot (default: runs/comparison) and "
                              "--threat-sweep its table (only when given)")
-    parser.add_argument("--scenario", default="scenarios/lrgde_default.yaml",
+    parser.add_argument("--scenario", default="lrgde_default",
                         help="scenario YAML file or a name in scenarios/ (default: %(default)s)")
     parser.add_argument("--episodes", type=positive_int, default=100, help="number of episodes (default: 100)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the first episode (default: 0)")
@@ -63,7 +63,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--mavlink", metavar="ENDPOINT", default=None,
                         help="stream live to a ground station, e.g. udpout:127.0.0.1:14550 (QGroundControl)")
     parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
-    return parser
+    return add_version(parser)
 
 
 
@@ -119,7 +119,7 @@ def describe(args: argparse.Namespace, env: LRGDEEnv) -> str:
 
 
 def out_dir(args: argparse.Namespace) -> Path:
-    return Path(args.out) if args.out else PROJECT_ROOT / "runs" / "comparison"
+    return Path(args.out) if args.out else RUNS_DIR / "comparison"
 
 
 def compare_runs(args: argparse.Namespace) -> int:

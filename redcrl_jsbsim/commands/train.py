@@ -1,7 +1,7 @@
 """Train an agent (REDCRL or a baseline) on a scenario; every run gets its own directory.
 
     python train.py --algo redcrl --scenario scenarios/lrgde_quick.yaml --episodes 300 --seed 0
-    python train.py --config configs/paper.yaml --algo redcrl --scenario lrgde_paper --seed 1  # flags override the file
+    python train.py --config paper --algo redcrl --scenario lrgde_paper --seed 1  # configs/paper.yaml; flags override it
     python train.py --resume runs/redcrl_lrgde_quick_seed0 --episodes 600    # continue where it stopped
     python train.py --algo td3 --episodes 1000 --max-minutes 15              # a wall-time budget
 
@@ -27,15 +27,15 @@ from redcrl_jsbsim.agent.agent import resolve_device, set_cpu_threads
 from redcrl_jsbsim.agent.checkpoint import resolve
 from redcrl_jsbsim.agent.config import apply_overrides
 from redcrl_jsbsim.agent.presets import PRESETS, make_config
-from redcrl_jsbsim.cli import positive_float, positive_int
+from redcrl_jsbsim.cli import add_version, positive_float, positive_int
 from redcrl_jsbsim.errors import ConfigError
-from redcrl_jsbsim.paths import PROJECT_ROOT
+from redcrl_jsbsim.paths import CONFIGS_DIR, RUNS_DIR, named_file
 from redcrl_jsbsim.runner.metrics import training_metrics
 from redcrl_jsbsim.runner.run_dir import RunDir, check_new_run_dir, default_run_dir
 from redcrl_jsbsim.runner.training import Trainer, train
 
 RUN_KEYS = ("algo", "scenario", "episodes", "seed", "device")
-DEFAULTS: dict[str, Any] = {"scenario": "scenarios/lrgde_quick.yaml", "episodes": 500, "seed": 0, "device": "auto"}
+DEFAULTS: dict[str, Any] = {"scenario": "lrgde_quick", "episodes": 500, "seed": 0, "device": "auto"}
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -46,14 +46,15 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--seed", type=int, help="seed of everything in the run (default: 0)")
     parser.add_argument("--max-minutes", type=positive_float, metavar="M",
                         help="also stop once the run has trained M minutes of wall time (summed over resumes)")
-    parser.add_argument("--config", type=Path, help="YAML/JSON file of run keys and hyper-parameters")
+    parser.add_argument("--config", type=Path,
+                        help="YAML/JSON file of run keys and hyper-parameters, or a shipped one by name (paper)")
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
                         help="override one hyper-parameter (repeatable), e.g. --set batch_size=64")
     parser.add_argument("--resume", type=Path, metavar="RUN_DIR", help="continue the run in RUN_DIR from its checkpoint")
     parser.add_argument("--run-dir", type=Path, help="directory of a new run (default: runs/<algo>_<scenario>_seed<S>)")
     parser.add_argument("--device", choices=("auto", "cpu", "cuda"), help="auto = CUDA when present (default)")
     parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
-    return parser
+    return add_version(parser)
 
 
 
@@ -95,6 +96,8 @@ def parse_set(items: list[str]) -> dict[str, Any]:
 
 
 def _new_run(args: argparse.Namespace) -> tuple[Trainer, RunDir, int]:
+    if args.config:
+        args.config = named_file(args.config, CONFIGS_DIR, "config files", (".yaml", ".yml", ".json"))
     file = read_config_file(args.config) if args.config else {}
     run = {**DEFAULTS, **{k: file[k] for k in RUN_KEYS if k in file}}
     run.update({k: getattr(args, k) for k in RUN_KEYS if getattr(args, k) is not None})
@@ -111,7 +114,7 @@ def _new_run(args: argparse.Namespace) -> tuple[Trainer, RunDir, int]:
     device = resolve_device(str(run["device"]))
     trainer = Trainer(config, run["scenario"], run["seed"], device)
     try:
-        path = args.run_dir or default_run_dir(PROJECT_ROOT / "runs", config.algo, trainer.env.scenario.name,
+        path = args.run_dir or default_run_dir(RUNS_DIR, config.algo, trainer.env.scenario.name,
                                                run["seed"])
         check_new_run_dir(path)
         run_dir = RunDir(path)

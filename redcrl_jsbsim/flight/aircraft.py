@@ -15,7 +15,12 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from redcrl_jsbsim.errors import ConfigError
-from redcrl_jsbsim.paths import AIRCRAFT_DIR
+from redcrl_jsbsim.paths import AIRCRAFT_DIR, check_data_dir
+
+#: The data JSBSim's package bundles (aircraft/, engine/, systems/), found from the module itself:
+#: jsbsim.get_default_root_dir() searches only site.getsitepackages() and fails when jsbsim is
+#: reached another way (PYTHONPATH, a .pth file, a venv layered over another environment).
+JSBSIM_ROOT = Path(jsbsim.__file__).resolve().parent
 
 #: Project JSBSim models live here and shadow the bundled ones of the same name.
 PROJECT_MODELS_SUBDIR = "models"
@@ -130,7 +135,7 @@ def available_aircraft(aircraft_dir: Path = AIRCRAFT_DIR) -> list[str]:
 
 def load_aircraft(name: str, aircraft_dir: Path = AIRCRAFT_DIR) -> AircraftSpec:
     """Read ``<aircraft_dir>/<name>.yaml``; ConfigError names the file and field on any problem."""
-    aircraft_dir = Path(aircraft_dir)
+    aircraft_dir = check_data_dir(aircraft_dir, "aircraft YAML files")
     path = aircraft_dir / f"{name}.yaml"
     if not path.is_file():
         known = ", ".join(available_aircraft(aircraft_dir)) or "none"
@@ -156,7 +161,7 @@ def load_aircraft(name: str, aircraft_dir: Path = AIRCRAFT_DIR) -> AircraftSpec:
 def model_dir(spec: AircraftSpec) -> Path:
     """Folder of the spec's JSBSim model: the project copy if present, else the bundled model."""
     project = (Path(spec.source).parent if spec.source else AIRCRAFT_DIR) / PROJECT_MODELS_SUBDIR
-    for root in (project, Path(jsbsim.get_default_root_dir()) / "aircraft"):
+    for root in (project, JSBSIM_ROOT / "aircraft"):
         candidate = root / spec.model
         if (candidate / f"{spec.model}.xml").is_file():
             return candidate

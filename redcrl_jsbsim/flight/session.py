@@ -12,13 +12,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from pathlib import Path
 
 import jsbsim
 
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.flight import autopilot
-from redcrl_jsbsim.flight.aircraft import AircraftSpec, model_dir
+from redcrl_jsbsim.flight.aircraft import JSBSIM_ROOT, AircraftSpec, model_dir
 from redcrl_jsbsim.flight.jsbsim_log import quiet_jsbsim, recent_messages
 from redcrl_jsbsim.flight.model_staging import staged_aircraft_path
 from redcrl_jsbsim.flight.state import FT
@@ -49,7 +48,7 @@ class JSBSimSession:
         self._fresh = True
 
     def _load(self) -> jsbsim.FGFDMExec:
-        root = Path(jsbsim.get_default_root_dir())
+        root = JSBSIM_ROOT
         fdm = jsbsim.FGFDMExec(str(root))
         fdm.set_debug_level(0)
         fdm.set_aircraft_path(str(self._aircraft_path))

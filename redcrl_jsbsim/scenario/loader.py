@@ -16,7 +16,7 @@ import yaml
 from pydantic import BaseModel, ValidationError
 
 from redcrl_jsbsim.errors import ConfigError
-from redcrl_jsbsim.paths import SCENARIOS_DIR
+from redcrl_jsbsim.paths import SCENARIOS_DIR, named_file
 from redcrl_jsbsim.scenario.checks import check_scenario
 from redcrl_jsbsim.scenario.schema import Scenario
 
@@ -24,11 +24,8 @@ SCENARIO_SUFFIXES = (".yaml", ".yml")
 
 
 def resolve_scenario_path(name_or_path: str | Path) -> Path:
-    """A path as given, or a bare name such as ``lrgde_quick`` looked up in ``scenarios/``."""
-    path = Path(name_or_path)
-    if path.exists() or path.suffix in SCENARIO_SUFFIXES or len(path.parts) > 1:
-        return path
-    return SCENARIOS_DIR / f"{path.name}.yaml"
+    """A path as given, or a bare name such as ``lrgde_quick`` looked up in the scenarios folder (see paths)."""
+    return named_file(name_or_path, SCENARIOS_DIR, "scenario YAML files", SCENARIO_SUFFIXES)
 
 
 def load_scenario(name_or_path: str | Path) -> Scenario:
