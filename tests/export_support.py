@@ -61,8 +61,9 @@ def synthetic_recording(n_steps: int = 120, dt: float = 0.1, stage_note: str = "
     ]
     header = EpisodeHeader(
         seed=7, episode_index=3, env_id="redcrl_jsbsim/LRGDE-v0", options={"n_threats": 2},
-        scenario=ScenarioSource("scenarios/x.yaml", "0" * 64, "name: x\n", {"name": "x"}), aircraft="f16",
-        ref_lat_deg=REF_LAT, ref_lon_deg=REF_LON, decision_period_s=dt, r_det_m=2000.0, stage=2,
+        scenario=ScenarioSource("scenarios/x.yaml", "0" * 64, "name: x\n",
+                                {"name": "x", "zone": {"size_m": [30000, 30000]}}),
+        aircraft="f16", ref_lat_deg=REF_LAT, ref_lon_deg=REF_LON, decision_period_s=dt, r_det_m=2000.0, stage=2,
         reason="threat", threat_index=0, software={"redcrl-jsbsim": "0.1.0", "jsbsim": "1.3.3"},
     )
     return Recording(header=header, tables=tables, events=events)

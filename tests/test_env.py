@@ -230,5 +230,5 @@ def test_bad_actions_and_render_mode(quick: LRGDEEnv) -> None:
         quick.step(np.array([np.nan], dtype=np.float32))
     obs, *_, info = quick.step(np.array([7.0], dtype=np.float32))  # clipped like the space
     assert info["nz_cmd_g"] == quick.nz_max_g
-    with pytest.raises(ConfigError, match="render_mode"):
+    with pytest.raises(ConfigError, match="render_mode: None or 'rgb_array', got 'human'"):
         LRGDEEnv("lrgde_quick", render_mode="human")

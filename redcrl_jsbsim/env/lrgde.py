@@ -79,13 +79,18 @@ class LRGDEEnv(gym.Env[np.ndarray, np.ndarray]):
     (the curriculum passes ``r_det_m`` at every reset).
     """
 
-    metadata = {"render_modes": [], "render_fps": 10}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}  # fps = 1 / decision period (set per scenario)
 
     def __init__(self, scenario: str | Path | Scenario = DEFAULT_SCENARIO, aircraft: str | None = None,
                  render_mode: str | None = None) -> None:
-        if render_mode is not None:
-            raise ConfigError(None, "render_mode", f"None (LRGDE records through snapshot()), got {render_mode!r}")
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise ConfigError(None, "render_mode", f"None or 'rgb_array', got {render_mode!r}")
         self.render_mode = render_mode
+        self._renderer = None
+        if render_mode == "rgb_array":  # matplotlib is imported only when frames are wanted
+            from redcrl_jsbsim.env.render import FrameRenderer
+
+            self._renderer = FrameRenderer()
         self.action_space = spaces.Box(-1.0, 1.0, (1,), dtype=np.float32)
         self.observation_space = ObservationScale.space()
         self._core: FlightCore | None = None
@@ -136,6 +141,7 @@ class LRGDEEnv(gym.Env[np.ndarray, np.ndarray]):
             self.nz_max_g, self.potential_scale.d_los_max_m, sc.sensor.range_m, self._sensor.azimuth_rad,
         )
         self._dt = t.decision_period_s
+        self.metadata = {**type(self).metadata, "render_fps": 1.0 / t.decision_period_s}
         self._lock_rad = self._sensor.azimuth_rad
 
     def _parse_options(self, options: dict[str, Any] | None) -> tuple[int | None, float | None]:
@@ -179,6 +185,8 @@ class LRGDEEnv(gym.Env[np.ndarray, np.ndarray]):
         obs, phi, events, _, info = self._measure(state)
         self._reward.reset(phi, events)
         info["reward_terms"] = RewardModel.zero_terms()
+        if self._renderer is not None:
+            self._renderer.start(self.snapshot())
         return obs, info
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
@@ -193,6 +201,8 @@ class LRGDEEnv(gym.Env[np.ndarray, np.ndarray]):
         obs, phi, events, reason, info = self._measure(state)
         reward, info["reward_terms"] = self._reward.step(phi, events, outcome_of(reason))
         truncated = reason == "time_limit"
+        if self._renderer is not None:
+            self._renderer.add(self.snapshot(), reason)
         return obs, reward, reason is not None and not truncated, truncated, info
 
     def _measure(self, st: OwnshipState) -> tuple[np.ndarray, float, EventInputs, str | None, dict]:
@@ -263,6 +273,15 @@ class LRGDEEnv(gym.Env[np.ndarray, np.ndarray]):
         sectors = self._sectors
         return WorldSnapshot(self._steps * self._dt, self._steps, st, self._nz_cmd, ue, un, target, threats,
                              sectors, self._r_det, frame.lat0_deg, frame.lon0_deg)
+
+    def render(self) -> np.ndarray | None:
+        """With ``render_mode="rgb_array"``: a (640, 640, 3) uint8 top-down frame of the episode so far
+        (zone, threats with their radii, target, the UAV's track; :mod:`redcrl_jsbsim.env.render`); else None."""
+        if self._renderer is None:
+            return None
+        sc = self._scenario
+        return self._renderer.frame(sc.zone.size_m, self._core.spec.name,  # type: ignore[union-attr]
+                                    f"{sc.name}: t = {self._steps * self._dt:.1f} s, step {self._steps}")
 
     def close(self) -> None:
         if self._core is not None:

@@ -47,3 +47,8 @@ class WorldSnapshot(NamedTuple):
     r_det_m: float
     ref_lat_deg: float
     ref_lon_deg: float
+
+
+def threat_label(index: int) -> str:
+    """People count threats from 1; indices stay 0-based everywhere else."""
+    return f"Threat {index + 1}"

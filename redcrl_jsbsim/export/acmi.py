@@ -23,7 +23,8 @@ import numpy as np
 
 from redcrl_jsbsim.atomic import write_atomically
 from redcrl_jsbsim.errors import ConfigError
-from redcrl_jsbsim.export.events import EpisodeEvent, threat_label
+from redcrl_jsbsim.env.snapshot import threat_label
+from redcrl_jsbsim.export.events import EpisodeEvent
 from redcrl_jsbsim.export.recording import Recording
 from redcrl_jsbsim.export.software import describe_software
 

@@ -10,6 +10,8 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import Any, NamedTuple
 
+from redcrl_jsbsim.env.snapshot import threat_label
+
 SECTOR_NAMES: tuple[str, str, str] = ("left", "front", "right")
 """Order of ``info['sectors']`` (see docs/ARCHITECTURE.md)."""
 
@@ -45,11 +47,6 @@ class EpisodeEvent(NamedTuple):
             threat=int(data.get("threat", -1)),
             sector=str(data.get("sector", "")),
         )
-
-
-def threat_label(index: int) -> str:
-    """People count threats from 1; indices stay 0-based everywhere else."""
-    return f"Threat {index + 1}"
 
 
 def stage_text(r_det_m: float, stage: int | None) -> str:

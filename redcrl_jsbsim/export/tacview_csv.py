@@ -18,7 +18,7 @@ from typing import NamedTuple
 import numpy as np
 
 from redcrl_jsbsim.atomic import write_atomically
-from redcrl_jsbsim.export.events import threat_label
+from redcrl_jsbsim.env.snapshot import threat_label
 from redcrl_jsbsim.export.recording import Recording
 
 CSV_COLUMNS: tuple[str, ...] = ("Time", "Longitude", "Latitude", "Altitude", "Roll (deg)", "Pitch (deg)", "Yaw (deg)")
