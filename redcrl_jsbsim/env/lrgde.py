@@ -76,7 +76,8 @@ class LRGDEEnv(gym.Env[np.ndarray, np.ndarray]):
     ``aircraft``: overrides the scenario's aircraft. ``reset(options=...)``:
     ``scenario`` and ``aircraft`` reconfigure the env (kept for later episodes);
     ``n_threats`` and ``r_det_m`` override the scenario for that episode only
-    (the curriculum passes ``r_det_m`` at every reset).
+    (the curriculum passes ``r_det_m`` at every reset). ``render_mode``: None or
+    ``"rgb_array"`` (``render()`` returns the top-down frame of the episode so far).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}  # fps = 1 / decision period (set per scenario)
