@@ -98,13 +98,14 @@ def record_episodes(directory: Path, n_episodes: int, seed: int = 0, stage: int 
     from redcrl_jsbsim.env import LRGDEEnv
     from redcrl_jsbsim.export.observers import EpisodeRecorder
     from redcrl_jsbsim.guidance import ScriptedGuidance
-    from redcrl_jsbsim.runner import run_episodes
+    from redcrl_jsbsim.runner import EpisodeStart, run_episode
 
     env = LRGDEEnv(scenario)
     try:
-        recorder = EpisodeRecorder(directory, stage=stage)
+        recorder = EpisodeRecorder(directory)
         policy = ThreatSeeker(env) if seek_threat else ScriptedGuidance.for_env(env)
-        run_episodes(env, policy, n_episodes, seed, observers=[recorder], progress=False)
+        for i in range(n_episodes):
+            run_episode(env, policy, EpisodeStart(i, seed + i, {}, stage), [recorder])
         return recorder.written
     finally:
         env.close()

@@ -15,10 +15,12 @@ from redcrl_jsbsim.runner import EpisodeResult, format_summary, run_episodes, su
 class CountingObserver:
     def __init__(self) -> None:
         self.calls: list[tuple] = []
+        self.options: list[tuple] = []
         self.closed = False
 
-    def on_reset(self, env, obs, info, seed, episode) -> None:
-        self.calls.append(("reset", seed, episode))
+    def on_reset(self, env, obs, info, start) -> None:
+        self.calls.append(("reset", start.seed, start.episode))
+        self.options.append((start.options, start.stage))
 
     def on_step(self, env, action, obs, reward, terminated, truncated, info) -> None:
         self.calls.append(("step", terminated or truncated))

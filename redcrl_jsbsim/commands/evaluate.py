@@ -19,15 +19,17 @@ import sys
 from pathlib import Path
 from typing import Any
 
+import gymnasium as gym
+
 from redcrl_jsbsim.agent.agent import Agent, resolve_device, set_cpu_threads
 from redcrl_jsbsim.atomic import write_atomically
 from redcrl_jsbsim.cli import add_version, positive_int
-from redcrl_jsbsim.env import LRGDEEnv
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.guidance import RandomPolicy, ScriptedGuidance
 from redcrl_jsbsim.paths import RUNS_DIR
 from redcrl_jsbsim.runner import EpisodeObserver, EpisodeResult, Policy, format_summary, iter_episodes, summarize
 from redcrl_jsbsim.runner.comparison import write_comparison
+from redcrl_jsbsim.runner.rollout import env_for
 from redcrl_jsbsim.runner.sweep import parse_range, sweep_table, threat_sweep
 
 POLICIES = ("scripted", "pursuit", "random", "checkpoint")
@@ -67,8 +69,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 
-def make_env(args: argparse.Namespace) -> LRGDEEnv:
-    return LRGDEEnv(args.scenario, aircraft=args.aircraft)
+def make_env(args: argparse.Namespace) -> gym.Env:
+    return env_for(args.scenario, aircraft=args.aircraft)
 
 
 def reset_options(args: argparse.Namespace) -> dict[str, Any]:
@@ -80,7 +82,7 @@ def reset_options(args: argparse.Namespace) -> dict[str, Any]:
     return options
 
 
-def make_policy(args: argparse.Namespace, env: LRGDEEnv) -> Policy:
+def make_policy(args: argparse.Namespace, env: gym.Env) -> Policy:
     if args.policy == "scripted":
         return ScriptedGuidance.for_env(env)
     if args.policy == "pursuit":
@@ -95,7 +97,7 @@ def make_policy(args: argparse.Namespace, env: LRGDEEnv) -> Policy:
     return RandomPolicy(env.action_space, seed=args.seed)
 
 
-def make_observers(args: argparse.Namespace, env: LRGDEEnv) -> list[EpisodeObserver]:
+def make_observers(args: argparse.Namespace, env: gym.Env) -> list[EpisodeObserver]:
     observers: list[EpisodeObserver] = []
     if args.record is None and args.mavlink is None:
         return observers
@@ -104,7 +106,7 @@ def make_observers(args: argparse.Namespace, env: LRGDEEnv) -> list[EpisodeObser
 
     endpoint = parse_endpoint(args.mavlink) if args.mavlink is not None else None  # fail before creating anything
     if args.record is not None:
-        observers.append(EpisodeRecorder(args.record, options=reset_options(args)))
+        observers.append(EpisodeRecorder(args.record))
     if endpoint is not None:
         from redcrl_jsbsim.export.mavlink_link import MavlinkLink
 
@@ -112,9 +114,9 @@ def make_observers(args: argparse.Namespace, env: LRGDEEnv) -> list[EpisodeObser
     return observers
 
 
-def describe(args: argparse.Namespace, env: LRGDEEnv) -> str:
-    sc = env.scenario
-    return (f"policy {args.policy} on {sc.name} ({sc.source}), aircraft {env.flight.spec.name}, "
+def describe(args: argparse.Namespace, env: gym.Env) -> str:
+    sc = env.unwrapped.scenario
+    return (f"policy {args.policy} on {sc.name} ({sc.source}), aircraft {env.unwrapped.flight.spec.name}, "
             f"{args.episodes} episodes, seeds {args.seed}..{args.seed + args.episodes - 1}")
 
 
@@ -131,7 +133,7 @@ def compare_runs(args: argparse.Namespace) -> int:
     return 0
 
 
-def sweep(args: argparse.Namespace, env: LRGDEEnv, policy: Policy) -> int:
+def sweep(args: argparse.Namespace, env: gym.Env, policy: Policy) -> int:
     """--threat-sweep: SR per number of threats (paper Table 4), printed and written to OUT/threat_sweep.md."""
     counts = parse_range(args.threat_sweep)
     options = {k: v for k, v in reset_options(args).items() if k != "n_threats"}

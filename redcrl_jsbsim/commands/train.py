@@ -114,7 +114,7 @@ def _new_run(args: argparse.Namespace) -> tuple[Trainer, RunDir, int]:
     device = resolve_device(str(run["device"]))
     trainer = Trainer(config, run["scenario"], run["seed"], device)
     try:
-        path = args.run_dir or default_run_dir(RUNS_DIR, config.algo, trainer.env.scenario.name,
+        path = args.run_dir or default_run_dir(RUNS_DIR, config.algo, trainer.env.unwrapped.scenario.name,
                                                run["seed"])
         check_new_run_dir(path)
         run_dir = RunDir(path)
@@ -163,7 +163,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         set_cpu_threads(trainer.config, trainer.agent.device)
-        print(f"{trainer.config.algo} on {trainer.env.scenario.name}, seed {trainer.seed}, device "
+        print(f"{trainer.config.algo} on {trainer.env.unwrapped.scenario.name}, seed {trainer.seed}, device "
               f"{trainer.agent.device}, episodes {trainer.episode} -> {episodes}, run dir {run_dir.path}", flush=True)
         max_wall_s = None if args.max_minutes is None else 60.0 * args.max_minutes
         status = train(trainer, run_dir, episodes, progress=not args.no_progress, max_wall_s=max_wall_s)

@@ -1,9 +1,9 @@
-"""Evaluation observers (see runner.evaluation.EpisodeObserver): the episode recorder and the live MAVLink link."""
+"""Episode observers (see runner.rollout.EpisodeObserver): the episode recorder and the live MAVLink link."""
 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import gymnasium as gym
 import numpy as np
@@ -15,20 +15,19 @@ from redcrl_jsbsim.export.events import EventTracker
 from redcrl_jsbsim.export.mavlink_link import MavlinkLink, episode_params
 from redcrl_jsbsim.export.recording import save_recording
 
+if TYPE_CHECKING:  # the observer protocol's start record; runner never imports export
+    from redcrl_jsbsim.runner.rollout import EpisodeStart
+
 
 def episode_file_name(episode: int, seed: int | None) -> str:
     return f"episode_{episode:05d}_seed_{seed}.npz"
 
 
 class EpisodeRecorder:
-    """Write every episode to ``directory/episode_<index>_seed_<seed>.npz`` when it ends.
+    """Write every ``every``-th episode (by its index; 1 = all) to ``directory/episode_<index>_seed_<seed>.npz``
+    when it ends, with the reset options and curriculum stage of its start (what re-simulation needs)."""
 
-    ``options`` are the reset options the evaluation passes (they are part of
-    what re-simulation needs); ``stage`` is the curriculum stage a trainer may
-    set before each reset (None in plain evaluation).
-    """
-
-    def __init__(self, directory: str | Path, options: dict[str, Any] | None = None, stage: int | None = None) -> None:
+    def __init__(self, directory: str | Path, every: int = 1) -> None:
         self.directory = Path(directory)
         if self.directory.exists() and not self.directory.is_dir():
             raise ConfigError(str(self.directory), "--record", "a directory for episode files, not a file")
@@ -36,22 +35,27 @@ class EpisodeRecorder:
             self.directory.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
             raise ConfigError(str(self.directory), "--record", f"a directory that can be created ({exc})") from None
-        self.options = dict(options or {})
-        self.stage = stage
+        self.every = int(every)
         self.written: list[Path] = []
         self._capture = EpisodeCapture()
         self._episode = 0
         self._seed: int | None = None
+        self._active = False
 
-    def on_reset(self, env: gym.Env, obs: np.ndarray, info: dict[str, Any], seed: int, episode: int) -> None:
-        self._episode, self._seed = episode, seed
-        self._capture.begin(env, info, seed, episode, self.options, ENV_ID, self.stage)
+    def on_reset(self, env: gym.Env, obs: np.ndarray, info: dict[str, Any], start: EpisodeStart) -> None:
+        self._episode, self._seed = start.episode, start.seed
+        self._active = start.episode % self.every == 0
+        if self._active:
+            self._capture.begin(env, info, start.seed, start.episode, start.options, ENV_ID, start.stage)
 
     def on_step(self, env: gym.Env, action: np.ndarray, obs: np.ndarray, reward: float, terminated: bool,
                 truncated: bool, info: dict[str, Any]) -> None:
-        self._capture.add(env, action, reward, info)
+        if self._active:
+            self._capture.add(env, action, reward, info)
 
     def on_episode_end(self, env: gym.Env, info: dict[str, Any]) -> None:
+        if not self._active:
+            return
         path = self.directory / episode_file_name(self._episode, self._seed)
         try:
             self.written.append(save_recording(self._capture.recording(), path))
@@ -69,7 +73,7 @@ class MavlinkObserver:
         self.link = link
         self._tracker = EventTracker()
 
-    def on_reset(self, env: gym.Env, obs: np.ndarray, info: dict[str, Any], seed: int, episode: int) -> None:
+    def on_reset(self, env: gym.Env, obs: np.ndarray, info: dict[str, Any], start: EpisodeStart) -> None:
         core = env.unwrapped
         snapshot = core.snapshot()
         self.link.set_params(episode_params(float(info["r_det_m"]), len(snapshot.threats),

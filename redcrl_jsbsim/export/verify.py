@@ -47,22 +47,6 @@ class Deviation(NamedTuple):
                 f"outcome {'identical' if self.outcome_equal else 'DIFFERS'}")
 
 
-def resimulation_options(recording: Recording) -> dict[str, Any]:
-    """The recorded reset options, plus the effective R_det / threat count when they differ from the scenario.
-
-    A trainer's curriculum sets R_det per episode without telling the recorder;
-    the header's effective values make such episodes re-simulate as well.
-    """
-    h = recording.header
-    options = {key: value for key, value in h.options.items() if key not in ("scenario", "aircraft")}
-    resolved = h.scenario.resolved
-    if "r_det_m" not in options and h.r_det_m != resolved["mission"]["r_det_m"]:
-        options["r_det_m"] = h.r_det_m
-    if "n_threats" not in options and recording.n_threats != resolved["threats"]["count"]:
-        options["n_threats"] = recording.n_threats
-    return options
-
-
 def resimulate(recording: Recording, source: str = "episode") -> Recording:
     """Run the recorded actions again from the recorded seed; returns the new recording."""
     h = recording.header
@@ -73,7 +57,7 @@ def resimulate(recording: Recording, source: str = "episode") -> Recording:
     env = LRGDEEnv(scenario, aircraft=h.aircraft)
     try:
         capture = EpisodeCapture()
-        options = resimulation_options(recording)
+        options = {key: value for key, value in h.options.items() if key not in ("scenario", "aircraft")}
         _, info = env.reset(seed=h.seed, options=options)
         capture.begin(env, info, h.seed, h.episode_index, h.options, ENV_ID, h.stage)
         for action in recording["actions"]:

@@ -1,23 +1,27 @@
-"""Loops that drive envs: evaluation (issue 3); training, metrics and reports join later."""
+"""Loops that drive envs: the one episode loop (rollout), evaluation, training, metrics and reports."""
 
-from redcrl_jsbsim.runner.evaluation import (
+from redcrl_jsbsim.runner.evaluation import EvaluationSummary, format_summary, iter_episodes, run_episodes, summarize
+from redcrl_jsbsim.runner.rollout import (
     EpisodeObserver,
     EpisodeResult,
-    EvaluationSummary,
+    EpisodeStart,
     Policy,
-    format_summary,
-    iter_episodes,
-    run_episodes,
-    summarize,
+    env_for,
+    make_env,
+    run_episode,
 )
 
 __all__ = [
     "EpisodeObserver",
     "EpisodeResult",
+    "EpisodeStart",
     "EvaluationSummary",
     "Policy",
+    "env_for",
     "format_summary",
     "iter_episodes",
+    "make_env",
+    "run_episode",
     "run_episodes",
     "summarize",
 ]

@@ -1,4 +1,5 @@
-"""Drive a policy through seeded episodes and tell observers (recorders, links) what happened.
+"""Evaluate a policy over seeded episodes (played by :func:`~redcrl_jsbsim.runner.rollout.run_episode`) and
+summarise them.
 
 Episode ``i`` of a run with seed ``s`` is reset with seed ``s + i``, so any
 single episode can be re-run on its own. Results come one episode at a time
@@ -8,50 +9,14 @@ single episode can be re-run on its own. Results come one episode at a time
 from __future__ import annotations
 
 import math
-import time
 from collections import Counter
-from typing import Any, Iterator, NamedTuple, Protocol, Sequence
+from typing import Any, Iterator, NamedTuple, Sequence
 
 import gymnasium as gym
 import numpy as np
 from tqdm import tqdm
 
-
-class Policy(Protocol):
-    """Anything that acts: scripted guidance, a random policy, a trained agent."""
-
-    def reset(self) -> None:
-        """Forget the previous episode (histories, filters)."""
-
-    def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
-        """The action for this observation (``info`` is the env's info of the same step)."""
-
-
-class EpisodeObserver(Protocol):
-    """Sees every reset and step of an evaluation (the recorder and the MAVLink link are observers)."""
-
-    def on_reset(self, env: gym.Env, obs: np.ndarray, info: dict[str, Any], seed: int, episode: int) -> None: ...
-
-    def on_step(self, env: gym.Env, action: np.ndarray, obs: np.ndarray, reward: float, terminated: bool,
-                truncated: bool, info: dict[str, Any]) -> None: ...
-
-    def on_episode_end(self, env: gym.Env, info: dict[str, Any]) -> None: ...
-
-    def close(self) -> None: ...
-
-
-class EpisodeResult(NamedTuple):
-    episode: int
-    seed: int
-    reason: str  #: final info["reason"]: success, threat, left_zone, altitude, diverged, time_limit
-    success: bool
-    threat_index: int
-    steps: int
-    sim_time_s: float
-    episode_return: float
-    final_distance_m: float
-    r_det_m: float
-    act_time_s: float  #: wall time spent in policy.act over the episode
+from redcrl_jsbsim.runner.rollout import EpisodeObserver, EpisodeResult, EpisodeStart, Policy, run_episode
 
 
 class EvaluationSummary(NamedTuple):
@@ -75,37 +40,16 @@ def iter_episodes(
     desc: str = "evaluate",
     close_observers: bool = True,
 ) -> Iterator[EpisodeResult]:
-    """Run ``n_episodes`` (seeds ``seed .. seed + n - 1``), yielding each result as it ends."""
-    dt = env.unwrapped.scenario.timing.decision_period_s
+    """Run ``n_episodes`` (seeds ``seed .. seed + n - 1``) through :func:`run_episode`, yielding each result
+    as it ends; ``options`` are every episode's reset options."""
     successes = 0
     bar = tqdm(total=n_episodes, desc=desc, unit="ep", disable=not progress, dynamic_ncols=True)
     try:
         for episode in range(n_episodes):
-            episode_seed = seed + episode
-            obs, info = env.reset(seed=episode_seed, options=options)
-            policy.reset()
-            for observer in observers:
-                observer.on_reset(env, obs, info, episode_seed, episode)
-            steps, ret, act_time = 0, 0.0, 0.0
-            while True:
-                t0 = time.perf_counter()
-                action = policy.act(obs, info)
-                act_time += time.perf_counter() - t0
-                obs, reward, terminated, truncated, info = env.step(action)
-                steps += 1
-                ret += reward
-                for observer in observers:
-                    observer.on_step(env, action, obs, reward, terminated, truncated, info)
-                if terminated or truncated:
-                    break
-            for observer in observers:
-                observer.on_episode_end(env, info)
-            reason = info["reason"]
-            successes += reason == "success"
-            result = EpisodeResult(episode, episode_seed, reason, reason == "success", info["threat_index"], steps,
-                                   steps * dt, ret, info["distance_to_target_m"], info["r_det_m"], act_time)
+            result = run_episode(env, policy, EpisodeStart(episode, seed + episode, dict(options or {})), observers)
+            successes += result.success
             bar.update(1)
-            bar.set_postfix(SR=f"{successes / (episode + 1):.0%}", last=reason, steps=steps)
+            bar.set_postfix(SR=f"{successes / (episode + 1):.0%}", last=result.reason, steps=result.steps)
             yield result
     finally:
         bar.close()

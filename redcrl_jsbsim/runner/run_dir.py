@@ -30,7 +30,7 @@ CONFIG_FILE = "config.yaml"
 CSV_FILE = "episodes.csv"
 TB_DIR = "tb"
 CSV_FIELDS = ("episode", "return", "success_stage", "success_reported", "reason", "steps", "r_det", "stage",
-              "dsr_stage", "dsr_reported", "updates", "wall_s")
+              "dsr_stage", "dsr_reported", "updates", "wall_s", "policy_version")
 
 
 def check_new_run_dir(path: Path) -> None:

@@ -14,6 +14,12 @@ with :func:`episode_seed` ``(seed, e)``, a pure function, so no env RNG state
 needs saving. Checkpoints hold every stream, so a run resumed from a
 checkpoint written at an episode end continues bit for bit (on CPU).
 
+Episodes are played by :func:`~redcrl_jsbsim.runner.rollout.run_episode`, the loop every episode of the
+project goes through: the in-process learner is one of its observers (the recorder and the MAVLink link of
+``train.py --record-every / --mavlink`` are others, in :attr:`Trainer.observers`). Rollout workers
+(:mod:`redcrl_jsbsim.runner.worker_feed`) replace :meth:`Trainer.run_episode` with whole episodes played
+elsewhere; :meth:`Trainer.finish_episode` books them the same way.
+
 Ctrl-C: the first one ends the current episode at the next step boundary -- its
 last stored transition is marked truncated (the user cut it off), it is not
 counted or logged -- and writes a checkpoint; a resumed run restarts that
@@ -24,11 +30,10 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import signal
 import time
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any, NamedTuple
+from typing import Any, Protocol
 
 import numpy as np
 import torch
@@ -40,9 +45,10 @@ from redcrl_jsbsim.agent.config import AgentConfig, apply_overrides
 from redcrl_jsbsim.agent.parts import build_curriculum, build_replay
 from redcrl_jsbsim.agent.td3 import UpdateResult
 from redcrl_jsbsim.atomic import write_atomically
-from redcrl_jsbsim.env import LRGDEEnv
 from redcrl_jsbsim.errors import ConfigError
+from redcrl_jsbsim.runner.rollout import EpisodeObserver, EpisodeResult, EpisodeStart, env_for, run_episode
 from redcrl_jsbsim.runner.run_dir import RunDir
+from redcrl_jsbsim.runner.train_log import EpisodeSummary, StopOnInterrupt, log_episode
 
 
 def episode_seed(seed: int, episode: int) -> int:
@@ -50,38 +56,12 @@ def episode_seed(seed: int, episode: int) -> int:
     return int(np.random.SeedSequence([seed, episode]).generate_state(1)[0])
 
 
-class EpisodeSummary(NamedTuple):
-    """One finished training episode: the CSV row (see run_dir.CSV_FIELDS)."""
-
-    episode: int
-    """1-based."""
-    ret: float
-    success_stage: bool
-    success_reported: bool
-    reason: str
-    steps: int
-    r_det: float
-    stage: int
-    dsr_stage: float
-    dsr_reported: float
-    updates: int
-    wall_s: float
-
-    def row(self) -> dict[str, Any]:
-        values = self._asdict()
-        values["return"] = round(values.pop("ret"), 6)
-        values["success_stage"] = int(self.success_stage)
-        values["success_reported"] = int(self.success_reported)
-        values["wall_s"] = round(self.wall_s, 3)
-        return values
-
-
 class Trainer:
     """Env, agent, replay and curriculum of one run, and the loop that drives them."""
 
     def __init__(self, config: AgentConfig, scenario: str | Path, seed: int, device: torch.device) -> None:
-        self.env = LRGDEEnv(scenario)
-        sc = self.env.scenario
+        self.env = env_for(scenario)
+        sc = self.env.unwrapped.scenario
         if config.gamma is None:
             if sc.reward.gamma >= 1.0:
                 self.env.close()
@@ -106,6 +86,11 @@ class Trainer:
         """Training wall time over all sessions of the run."""
         self.stop_requested = False
         self.update_hooks: list[Callable[[int, UpdateResult], None]] = []
+        self.observers: list[EpisodeObserver] = []
+        """Observers of the in-process episodes besides the learner (recorder, MAVLink link); closed with it."""
+        self.worker_starts = 0
+        """Rollout workers started over all sessions (each start gets its own seeds)."""
+        self._learning = _InProcessLearning(self)
         self._loss_sums = np.zeros(3)
         self._loss_counts = np.zeros(3)
 
@@ -115,52 +100,49 @@ class Trainer:
 
     # -- one episode ------------------------------------------------------------------
     def run_episode(self) -> EpisodeSummary | None:
-        """Play and learn one episode; None if a stop was requested before it ended."""
+        """Play and learn one episode in this process; None if a stop was requested before it ended."""
         start = time.perf_counter()
-        r_det = self.curriculum.r_det
-        stage = self.curriculum.stage
-        obs, info = self.env.reset(seed=episode_seed(self.seed, self.episode), options={"r_det_m": r_det})
-        self.agent.reset()
-        ret, steps = 0.0, 0
-        while True:
-            action = self.agent.act(obs, info)
-            next_obs, reward, terminated, truncated, info = self.env.step(action)
-            cut = truncated or self.stop_requested
-            self.replay.add(obs, action, reward, next_obs, terminated, cut)
-            ret += reward
-            steps += 1
-            self.env_steps += 1
-            if self.env_steps % self.config.update_every == 0:
-                self._learn()
-            obs = next_obs
-            if terminated or cut:
-                break
+        r_det, stage, version = self.curriculum.r_det, self.curriculum.stage, self.updates
+        begin = EpisodeStart(self.episode, episode_seed(self.seed, self.episode), {"r_det_m": r_det}, stage)
+        result = run_episode(self.env, self.agent, begin, [self._learning, *self.observers],
+                             stop=lambda: self.stop_requested)
         self.wall_s += time.perf_counter() - start
-        if self.stop_requested and not (terminated or truncated):
+        if result.interrupted:
             return None
-        success = info["reason"] == "success"
-        record = self.curriculum.record(success)
+        return self.finish_episode(result, r_det, stage, version)
+
+    def finish_episode(self, result: EpisodeResult, r_det: float, stage: int, version: int) -> EpisodeSummary:
+        """Book a finished episode (from here or from a worker): curriculum outcome, noise schedule, count."""
+        record = self.curriculum.record(result.success)
         self.agent.noise.end_episode()
         self.episode += 1
-        return EpisodeSummary(self.episode, ret, success, record.reported_success, str(info["reason"]), steps,
-                              r_det, stage, self.curriculum.stage_dsr, self.curriculum.reported_dsr, self.updates,
-                              self.wall_s)
+        return EpisodeSummary(self.episode, result.episode_return, result.success, record.reported_success,
+                              result.reason, result.steps, r_det, stage, self.curriculum.stage_dsr,
+                              self.curriculum.reported_dsr, self.updates, self.wall_s, version)
 
-    def _learn(self) -> None:
+    def learning_due(self) -> bool:
+        """Enough steps collected for updates (``learning_starts`` and one batch)."""
+        return self.env_steps >= self.config.learning_starts and len(self.replay) >= self.config.batch_size
+
+    def learn(self) -> None:
+        """The ``updates_per_step`` updates due every ``update_every`` env steps (none before learning starts)."""
+        if self.learning_due():
+            for _ in range(self.config.updates_per_step):
+                self.update()
+
+    def update(self) -> None:
+        """One TD3 update from a replay sample, its |TD| back as priorities, MFTE re-scoring when due."""
         cfg = self.config
-        if self.env_steps < cfg.learning_starts or len(self.replay) < cfg.batch_size:
-            return
         learner = self.agent.learner
-        for _ in range(cfg.updates_per_step):
-            batch = self.replay.sample(cfg.batch_size, self.replay_rng)
-            result = learner.update(batch)
-            self.replay.update_priorities(batch.indices, result.td_abs)
-            self._loss_sums += (result.critic_loss, result.actor_loss or 0.0, result.q_mean)
-            self._loss_counts += (1, result.actor_loss is not None, 1)
-            for hook in self.update_hooks:
-                hook(learner.updates, result)
-            if cfg.rescore_every and learner.updates % cfg.rescore_every == 0:
-                self.replay.rescore(learner.td_errors)
+        batch = self.replay.sample(cfg.batch_size, self.replay_rng)
+        result = learner.update(batch)
+        self.replay.update_priorities(batch.indices, result.td_abs)
+        self._loss_sums += (result.critic_loss, result.actor_loss or 0.0, result.q_mean)
+        self._loss_counts += (1, result.actor_loss is not None, 1)
+        for hook in self.update_hooks:
+            hook(learner.updates, result)
+        if cfg.rescore_every and learner.updates % cfg.rescore_every == 0:
+            self.replay.rescore(learner.td_errors)
 
     def pop_losses(self) -> dict[str, float]:
         """Mean critic loss, actor loss and Q since the last call (for the logs)."""
@@ -181,7 +163,8 @@ class Trainer:
             "replay_rng": self.replay_rng.bit_generator.state,
             "curriculum": self.curriculum.state_dict(),
             "run": {"scenario": self.scenario, "seed": self.seed},
-            "progress": {"episode": self.episode, "env_steps": self.env_steps, "wall_s": self.wall_s},
+            "progress": {"episode": self.episode, "env_steps": self.env_steps, "wall_s": self.wall_s,
+                         "worker_starts": self.worker_starts},
             "torch_rng": torch.get_rng_state(),
         }
 
@@ -205,6 +188,7 @@ class Trainer:
         self.episode = int(progress["episode"])
         self.env_steps = int(progress["env_steps"])
         self.wall_s = float(progress["wall_s"])
+        self.worker_starts = int(progress.get("worker_starts", 0))
 
     @classmethod
     def from_checkpoint(cls, path: Path, device: torch.device, algo: str | None = None) -> Trainer:
@@ -223,38 +207,50 @@ class Trainer:
 
     def close(self) -> None:
         self.env.close()
+        for observer in self.observers:
+            observer.close()
 
 
-class _StopOnInterrupt:
-    """First Ctrl-C asks the trainer to stop at the next step; a second one raises KeyboardInterrupt."""
+class _InProcessLearning:
+    """The trainer's observer in its own episodes: stores every step once and learns when an update is due."""
 
     def __init__(self, trainer: Trainer) -> None:
         self.trainer = trainer
-        self.previous: Any = None
+        self._obs: np.ndarray | None = None
 
-    def __enter__(self) -> _StopOnInterrupt:
-        try:
-            self.previous = signal.signal(signal.SIGINT, self._handle)
-        except ValueError:  # not the main thread: Ctrl-C cannot reach us anyway
-            self.previous = None
-        return self
+    def on_reset(self, env: Any, obs: np.ndarray, info: dict[str, Any], start: EpisodeStart) -> None:
+        self._obs = obs
 
-    def _handle(self, signum: int, frame: Any) -> None:
-        if self.trainer.stop_requested:
-            raise KeyboardInterrupt
-        self.trainer.stop_requested = True
-        tqdm.write("Ctrl-C: stopping after this step and writing a checkpoint (Ctrl-C again to abort)")
+    def on_step(self, env: Any, action: np.ndarray, obs: np.ndarray, reward: float, terminated: bool,
+                truncated: bool, info: dict[str, Any]) -> None:
+        t = self.trainer
+        t.replay.add(self._obs, action, reward, obs, terminated, truncated)
+        t.env_steps += 1
+        if t.env_steps % t.config.update_every == 0:
+            t.learn()
+        self._obs = obs
 
-    def __exit__(self, *exc: Any) -> None:
-        if self.previous is not None:
-            signal.signal(signal.SIGINT, self.previous)
+    def on_episode_end(self, env: Any, info: dict[str, Any]) -> None:
+        """Nothing left: every step was stored as it came."""
+
+    def close(self) -> None:
+        """Holds nothing open."""
 
 
-def train(trainer: Trainer, run: RunDir, episodes: int, progress: bool = True, max_wall_s: float | None = None) -> str:
+class EpisodeFeed(Protocol):
+    """Where :func:`train` gets its episodes: the trainer itself (in-process) or a worker feed."""
+
+    def run_episode(self) -> EpisodeSummary | None: ...
+
+
+def train(trainer: Trainer, run: RunDir, episodes: int, progress: bool = True, max_wall_s: float | None = None,
+          feed: EpisodeFeed | None = None) -> str:
     """Train until ``episodes`` episodes in total, or until the run's training wall time (summed over resumes)
-    reaches ``max_wall_s``; returns "done", "out of time" or "interrupted" (a checkpoint is written in all three)."""
+    reaches ``max_wall_s``; returns "done", "out of time" or "interrupted" (a checkpoint is written in all three).
+    Episodes come from ``feed`` (rollout workers) or, by default, from the trainer itself."""
     from torch.utils.tensorboard import SummaryWriter
 
+    feed = feed or trainer
     cfg = trainer.config
     writer = SummaryWriter(str(run.tb_dir), purge_step=trainer.env_steps or None)
     bar = tqdm(total=episodes, initial=min(trainer.episode, episodes), desc=f"train {cfg.algo}", unit="ep",
@@ -262,19 +258,19 @@ def train(trainer: Trainer, run: RunDir, episodes: int, progress: bool = True, m
     status = "done"
     last_updates, last_wall = trainer.updates, trainer.wall_s
     try:
-        with _StopOnInterrupt(trainer):
+        with StopOnInterrupt(trainer):
             while trainer.episode < episodes:
                 if max_wall_s is not None and trainer.wall_s >= max_wall_s:
                     status = "out of time"
                     break
-                summary = trainer.run_episode()
+                summary = feed.run_episode()
                 if summary is None:
                     status = "interrupted"
                     break
                 run.append_csv(summary.row())
                 ups = (summary.updates - last_updates) / max(summary.wall_s - last_wall, 1e-9)
                 last_updates, last_wall = summary.updates, summary.wall_s
-                _log_episode(writer, trainer, summary, ups)
+                log_episode(writer, trainer, summary, ups)
                 bar.update(1)
                 bar.set_postfix(DSR=f"{summary.dsr_reported:.2f}", stage=f"{summary.stage + 1}/"
                                 f"{trainer.curriculum.n_stages}", stage_DSR=f"{summary.dsr_stage:.2f}",
@@ -286,26 +282,3 @@ def train(trainer: Trainer, run: RunDir, episodes: int, progress: bool = True, m
         bar.close()
         writer.close()
     return status
-
-
-def _log_episode(writer: Any, trainer: Trainer, s: EpisodeSummary, ups: float) -> None:
-    step = trainer.env_steps
-    cur = trainer.curriculum
-    scalars = {
-        "train/episode_return": s.ret, "train/episode_steps": s.steps, "train/success_stage": float(s.success_stage),
-        "train/success_reported": float(s.success_reported), "train/episode": s.episode,
-        "charts/dsr_reported": s.dsr_reported, "charts/dsr_stage": s.dsr_stage, "charts/updates_per_s": ups,
-        "charts/updates": s.updates, "charts/noise_sigma": trainer.agent.noise.sigma, "charts/wall_s": s.wall_s,
-        "curriculum/stage": s.stage, "curriculum/r_det_m": s.r_det, "curriculum/difficulty": cur.difficulty,
-        "replay/size": len(trainer.replay),
-    }
-    beta = getattr(trainer.replay, "beta", None)
-    if beta is not None:
-        scalars["replay/beta"] = beta
-    losses = trainer.pop_losses()
-    if not math.isnan(losses["critic"]):
-        scalars.update({"losses/critic": losses["critic"], "losses/q_mean": losses["q_mean"]})
-    if not math.isnan(losses["actor"]):
-        scalars["losses/actor"] = losses["actor"]
-    for tag, value in scalars.items():
-        writer.add_scalar(tag, value, step)

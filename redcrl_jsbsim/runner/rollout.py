@@ -1,0 +1,124 @@
+"""The one episode loop: every episode of the project (training, evaluation, threat sweeps, recording, the
+live MAVLink link, rollout workers) is played by :func:`run_episode`, on an env made by :func:`make_env`.
+
+Observers see each reset with its :class:`EpisodeStart` (the episode's index, seed, reset options, R_det
+and threat count among them, and the curriculum stage), every step, and the episode's end. A trainer learns
+through the same hook: its in-process learner is an observer.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any, NamedTuple, Protocol
+
+import gymnasium as gym
+import numpy as np
+
+from redcrl_jsbsim import ENV_ID
+
+
+def make_env(env_id: str = ENV_ID, seed: int | None = None, idx: int = 0, **kwargs: Any) -> Callable[[], gym.Env]:
+    """CleanRL's env thunk: ``make_env(env_id, seed, idx, scenario=...)()`` builds the env through
+    ``gymnasium.make`` (so any registered wrapper applies) and seeds its action space with ``seed + idx``.
+
+    Episode seeds are passed to every ``reset``, so the env's own RNG is never relied on."""
+
+    def thunk() -> gym.Env:
+        env = gym.make(env_id, **kwargs)
+        if seed is not None:
+            env.action_space.seed(seed + idx)
+        return env
+
+    return thunk
+
+
+def env_for(scenario: str | Path | Any, aircraft: str | None = None) -> gym.Env:
+    """The project env on ``scenario`` (a path, a name in scenarios/ or a Scenario), through :func:`make_env`."""
+    return make_env(scenario=scenario, aircraft=aircraft)()
+
+
+class Policy(Protocol):
+    """Anything that acts: scripted guidance, a random policy, a trained agent."""
+
+    def reset(self) -> None:
+        """Forget the previous episode (histories, filters)."""
+
+    def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
+        """The action for this observation (``info`` is the env's info of the same step)."""
+
+
+class EpisodeStart(NamedTuple):
+    """What an episode was started with: everything needed to play it again."""
+
+    episode: int
+    seed: int | None
+    options: dict[str, Any]
+    """The reset options (``r_det_m``, ``n_threats``, ...; empty = the scenario's own values)."""
+    stage: int | None = None
+    """The curriculum stage of a training episode (None in evaluation)."""
+
+
+class EpisodeObserver(Protocol):
+    """Sees every reset and step of an episode (the recorder, the MAVLink link and the in-process learner)."""
+
+    def on_reset(self, env: gym.Env, obs: np.ndarray, info: dict[str, Any], start: EpisodeStart) -> None: ...
+
+    def on_step(self, env: gym.Env, action: np.ndarray, obs: np.ndarray, reward: float, terminated: bool,
+                truncated: bool, info: dict[str, Any]) -> None: ...
+
+    def on_episode_end(self, env: gym.Env, info: dict[str, Any]) -> None: ...
+
+    def close(self) -> None: ...
+
+
+class EpisodeResult(NamedTuple):
+    episode: int
+    seed: int
+    reason: str  #: final info["reason"]: success, threat, left_zone, altitude, diverged, time_limit
+    success: bool
+    threat_index: int
+    steps: int
+    sim_time_s: float
+    episode_return: float
+    final_distance_m: float
+    r_det_m: float
+    act_time_s: float  #: wall time spent in policy.act over the episode
+    interrupted: bool = False
+    """Cut off by ``stop`` before it ended: observers saw its last step as truncated but not its end."""
+
+
+def run_episode(env: gym.Env, policy: Policy, start: EpisodeStart, observers: Sequence[EpisodeObserver] = (),
+                stop: Callable[[], bool] | None = None) -> EpisodeResult:
+    """Play one episode from ``env.reset(seed=start.seed, options=start.options)`` to its end.
+
+    ``stop`` is asked after every step; when it says True the step is handed to the observers as truncated,
+    the episode ends there and the result is marked ``interrupted`` (``on_episode_end`` is not called).
+    """
+    obs, info = env.reset(seed=start.seed, options=start.options or None)
+    policy.reset()
+    for observer in observers:
+        observer.on_reset(env, obs, info, start)
+    steps, ret, act_time = 0, 0.0, 0.0
+    interrupted = False
+    while True:
+        t0 = time.perf_counter()
+        action = policy.act(obs, info)
+        act_time += time.perf_counter() - t0
+        obs, reward, terminated, truncated, info = env.step(action)
+        steps += 1
+        ret += float(reward)
+        interrupted = not (terminated or truncated) and stop is not None and stop()
+        for observer in observers:
+            observer.on_step(env, action, obs, reward, terminated, truncated or interrupted, info)
+        if terminated or truncated or interrupted:
+            break
+    if not interrupted:
+        for observer in observers:
+            observer.on_episode_end(env, info)
+    reason = str(info["reason"])
+    dt = env.unwrapped.scenario.timing.decision_period_s
+    return EpisodeResult(start.episode, start.seed, reason, reason == "success", int(info["threat_index"]), steps,
+                         steps * dt, ret, float(info["distance_to_target_m"]), float(info["r_det_m"]), act_time,
+                         interrupted)

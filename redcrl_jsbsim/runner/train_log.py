@@ -1,0 +1,92 @@
+"""What a training run reports per episode: the CSV row, the TensorBoard scalars, the progress bar; and the
+Ctrl-C handler of the loop."""
+
+from __future__ import annotations
+
+import math
+import signal
+from typing import Any, NamedTuple, Protocol
+
+from tqdm import tqdm
+
+
+class EpisodeSummary(NamedTuple):
+    """One finished training episode: the CSV row (see run_dir.CSV_FIELDS)."""
+
+    episode: int
+    """1-based, in the order episodes finished."""
+    ret: float
+    success_stage: bool
+    success_reported: bool
+    reason: str
+    steps: int
+    r_det: float
+    stage: int
+    dsr_stage: float
+    dsr_reported: float
+    updates: int
+    wall_s: float
+    policy_version: int
+    """Learner updates behind the weights that acted (at the episode's start; in-process they keep learning)."""
+
+    def row(self) -> dict[str, Any]:
+        values = self._asdict()
+        values["return"] = round(values.pop("ret"), 6)
+        values["success_stage"] = int(self.success_stage)
+        values["success_reported"] = int(self.success_reported)
+        values["wall_s"] = round(self.wall_s, 3)
+        return values
+
+
+class Stoppable(Protocol):
+    stop_requested: bool
+
+
+class StopOnInterrupt:
+    """First Ctrl-C sets ``target.stop_requested`` (the loop stops at the next step); a second one raises
+    KeyboardInterrupt."""
+
+    def __init__(self, target: Stoppable) -> None:
+        self.target = target
+        self.previous: Any = None
+
+    def __enter__(self) -> StopOnInterrupt:
+        try:
+            self.previous = signal.signal(signal.SIGINT, self._handle)
+        except ValueError:  # not the main thread: Ctrl-C cannot reach us anyway
+            self.previous = None
+        return self
+
+    def _handle(self, signum: int, frame: Any) -> None:
+        if self.target.stop_requested:
+            raise KeyboardInterrupt
+        self.target.stop_requested = True
+        tqdm.write("Ctrl-C: stopping after this step and writing a checkpoint (Ctrl-C again to abort)")
+
+    def __exit__(self, *exc: Any) -> None:
+        if self.previous is not None:
+            signal.signal(signal.SIGINT, self.previous)
+
+
+def log_episode(writer: Any, trainer: Any, s: EpisodeSummary, ups: float) -> None:
+    """The episode's TensorBoard scalars at the run's env-step count (``trainer``: a runner.training.Trainer)."""
+    cur = trainer.curriculum
+    scalars = {
+        "train/episode_return": s.ret, "train/episode_steps": s.steps, "train/success_stage": float(s.success_stage),
+        "train/success_reported": float(s.success_reported), "train/episode": s.episode,
+        "charts/dsr_reported": s.dsr_reported, "charts/dsr_stage": s.dsr_stage, "charts/updates_per_s": ups,
+        "charts/updates": s.updates, "charts/noise_sigma": trainer.agent.noise.sigma, "charts/wall_s": s.wall_s,
+        "charts/policy_lag": s.updates - s.policy_version,
+        "curriculum/stage": s.stage, "curriculum/r_det_m": s.r_det, "curriculum/difficulty": cur.difficulty,
+        "replay/size": len(trainer.replay),
+    }
+    beta = getattr(trainer.replay, "beta", None)
+    if beta is not None:
+        scalars["replay/beta"] = beta
+    losses = trainer.pop_losses()
+    if not math.isnan(losses["critic"]):
+        scalars.update({"losses/critic": losses["critic"], "losses/q_mean": losses["q_mean"]})
+    if not math.isnan(losses["actor"]):
+        scalars["losses/actor"] = losses["actor"]
+    for tag, value in scalars.items():
+        writer.add_scalar(tag, value, trainer.env_steps)
