@@ -13,15 +13,24 @@ def add_version(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
     return parser
 
 
-def positive_int(text: str) -> int:
-    """argparse type: an integer >= 1, with the usual 'invalid value' message otherwise."""
+def _int_at_least(low: int, what: str, text: str) -> int:
     try:
         value = int(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"a positive integer, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"a positive integer, got {text}")
+        raise argparse.ArgumentTypeError(f"{what}, got {text!r}") from None
+    if value < low:
+        raise argparse.ArgumentTypeError(f"{what}, got {text}")
     return value
+
+
+def positive_int(text: str) -> int:
+    """argparse type: an integer >= 1, with the usual 'invalid value' message otherwise."""
+    return _int_at_least(1, "a positive integer", text)
+
+
+def non_negative_int(text: str) -> int:
+    """argparse type: an integer >= 0."""
+    return _int_at_least(0, "an integer >= 0", text)
 
 
 def positive_float(text: str) -> float:
@@ -33,3 +42,4 @@ def positive_float(text: str) -> float:
     if not 0.0 < value < float("inf"):
         raise argparse.ArgumentTypeError(f"a positive number, got {text}")
     return value
+

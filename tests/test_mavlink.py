@@ -74,6 +74,20 @@ def collect(gcs, until, handshake: bool = False) -> dict[str, list]:
             asked = True
 
 
+def run_with_ground_station(command) -> tuple[int, dict[str, list]]:
+    """Run ``command(port)`` in a thread while a ground station on ``port`` collects; its result and the messages."""
+    gcs, port = ground_station()
+    result: list[int] = []
+    runner = threading.Thread(target=lambda: result.append(command(port)))
+    runner.start()
+    try:
+        got = collect(gcs, until=lambda: not runner.is_alive())
+    finally:
+        runner.join()
+        gcs.close()
+    return result[0] if result else -1, got
+
+
 @pytest.mark.parametrize("text, expected", [
     ("udpout:127.0.0.1:14550", Endpoint("udpout", LOOPBACK, 14550)),
     ("udpout:localhost:14550", Endpoint("udpout", LOOPBACK, 14550)),
@@ -161,18 +175,10 @@ def test_replay_reaches_a_ground_station_exactly(recording, tmp_path):
 
 
 def test_live_evaluation_streams_with_increasing_boot_time(tmp_path, capsys):
-    gcs, port = ground_station()
-    result: list[int] = []
-    runner = threading.Thread(target=lambda: result.append(evaluate.main(
+    code, got = run_with_ground_station(lambda port: evaluate.main(
         ["--scenario", str(SHORT_SCENARIO), "--episodes", "2", "--seed", "6", "--no-progress",
-         "--mavlink", f"udpout:{LOOPBACK}:{port}", "--record", str(tmp_path / "rec")])))
-    runner.start()
-    try:
-        got = collect(gcs, until=lambda: not runner.is_alive())
-    finally:
-        runner.join()
-        gcs.close()
-    assert result == [0]
+         "--mavlink", f"udpout:{LOOPBACK}:{port}", "--record", str(tmp_path / "rec")]))
+    assert code == 0
     recordings = [load_recording(p) for p in sorted((tmp_path / "rec").iterdir())]
     boot = [m.time_boot_ms for m in got["GLOBAL_POSITION_INT"]]
     assert boot == sorted(boot)  # time goes on across episodes

@@ -28,6 +28,7 @@ from redcrl_jsbsim.agent.checkpoint import resolve
 from redcrl_jsbsim.agent.config import apply_overrides
 from redcrl_jsbsim.agent.presets import PRESETS, make_config
 from redcrl_jsbsim.cli import add_version, positive_float, positive_int
+from redcrl_jsbsim.commands.rollout_options import add_rollout_arguments, attach_observers, check_rollout_arguments
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.paths import CONFIGS_DIR, RUNS_DIR, named_file
 from redcrl_jsbsim.runner.metrics import training_metrics
@@ -54,6 +55,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--run-dir", type=Path, help="directory of a new run (default: runs/<algo>_<scenario>_seed<S>)")
     parser.add_argument("--device", choices=("auto", "cpu", "cuda"), help="auto = CUDA when present (default)")
     parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    add_rollout_arguments(parser)
     return add_version(parser)
 
 
@@ -157,7 +159,13 @@ def _resumed_run(args: argparse.Namespace) -> tuple[Trainer, RunDir, int]:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
+        check_rollout_arguments(args)
         trainer, run_dir, episodes = _resumed_run(args) if args.resume else _new_run(args)
+        try:
+            attach_observers(trainer, run_dir, args)
+        except BaseException:
+            trainer.close()
+            raise
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

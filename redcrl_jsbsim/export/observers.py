@@ -24,8 +24,9 @@ def episode_file_name(episode: int, seed: int | None) -> str:
 
 
 class EpisodeRecorder:
-    """Write every ``every``-th episode (by its index; 1 = all) to ``directory/episode_<index>_seed_<seed>.npz``
-    when it ends, with the reset options and curriculum stage of its start (what re-simulation needs)."""
+    """Write every ``every``-th episode (1 = all; K: the K-th, 2K-th, ...) to
+    ``directory/episode_<index>_seed_<seed>.npz`` when it ends, with the reset options and curriculum stage
+    of its start (what re-simulation needs)."""
 
     def __init__(self, directory: str | Path, every: int = 1) -> None:
         self.directory = Path(directory)
@@ -44,7 +45,7 @@ class EpisodeRecorder:
 
     def on_reset(self, env: gym.Env, obs: np.ndarray, info: dict[str, Any], start: EpisodeStart) -> None:
         self._episode, self._seed = start.episode, start.seed
-        self._active = start.episode % self.every == 0
+        self._active = (start.episode + 1) % self.every == 0
         if self._active:
             self._capture.begin(env, info, start.seed, start.episode, start.options, ENV_ID, start.stage)
 

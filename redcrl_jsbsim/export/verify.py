@@ -8,12 +8,12 @@ recording, the scenario resolution or the simulation changed.
 from __future__ import annotations
 
 import math
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 
 from redcrl_jsbsim import ENV_ID
-from redcrl_jsbsim.env import LRGDEEnv
+from redcrl_jsbsim.env.make import env_for
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.export.capture import EpisodeCapture
 from redcrl_jsbsim.export.recording import RADII_FIELDS, Recording
@@ -54,7 +54,7 @@ def resimulate(recording: Recording, source: str = "episode") -> Recording:
         raise ConfigError(source, "header.seed",
                           "a seed (this episode was reset without one and cannot be re-simulated)")
     scenario = Scenario.model_validate(h.scenario.resolved)
-    env = LRGDEEnv(scenario, aircraft=h.aircraft)
+    env = env_for(scenario, aircraft=h.aircraft)
     try:
         capture = EpisodeCapture()
         options = {key: value for key, value in h.options.items() if key not in ("scenario", "aircraft")}

@@ -19,7 +19,7 @@ import torch
 from redcrl_jsbsim.agent.agent import Agent, set_cpu_threads
 from redcrl_jsbsim.agent.presets import ABLATION_CASES, DISPLAY_NAMES, PRESETS
 from redcrl_jsbsim.atomic import write_atomically
-from redcrl_jsbsim.env import LRGDEEnv
+from redcrl_jsbsim.env.make import env_for
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.runner.evaluation import iter_episodes, summarize
 from redcrl_jsbsim.runner.metrics import TrainingMetrics, dsr_curve, training_metrics
@@ -94,7 +94,7 @@ class HeldOutFigures(NamedTuple):
 
 def evaluate_run(run: RunRecord, episodes: int, device: torch.device, progress: bool = True) -> HeldOutFigures:
     """SR and AIT of a run's checkpoint over ``episodes`` seeded test episodes on its scenario's own R_det."""
-    env = LRGDEEnv(run.scenario)
+    env = env_for(run.scenario)
     try:
         agent = Agent.from_checkpoint(run.path, device, obs_dim=env.observation_space.shape[0],
                                       act_dim=env.action_space.shape[0])

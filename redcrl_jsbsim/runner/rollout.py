@@ -1,5 +1,5 @@
 """The one episode loop: every episode of the project (training, evaluation, threat sweeps, recording, the
-live MAVLink link, rollout workers) is played by :func:`run_episode`, on an env made by :func:`make_env`.
+live MAVLink link, rollout workers) is played by :func:`run_episode`, on an env made by :func:`~redcrl_jsbsim.env.make.make_env`.
 
 Observers see each reset with its :class:`EpisodeStart` (the episode's index, seed, reset options, R_det
 and threat count among them, and the curriculum stage), every step, and the episode's end. A trainer learns
@@ -10,33 +10,14 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Sequence
-from pathlib import Path
 from typing import Any, NamedTuple, Protocol
 
 import gymnasium as gym
 import numpy as np
 
-from redcrl_jsbsim import ENV_ID
+from redcrl_jsbsim.env.make import env_for, make_env
 
-
-def make_env(env_id: str = ENV_ID, seed: int | None = None, idx: int = 0, **kwargs: Any) -> Callable[[], gym.Env]:
-    """CleanRL's env thunk: ``make_env(env_id, seed, idx, scenario=...)()`` builds the env through
-    ``gymnasium.make`` (so any registered wrapper applies) and seeds its action space with ``seed + idx``.
-
-    Episode seeds are passed to every ``reset``, so the env's own RNG is never relied on."""
-
-    def thunk() -> gym.Env:
-        env = gym.make(env_id, **kwargs)
-        if seed is not None:
-            env.action_space.seed(seed + idx)
-        return env
-
-    return thunk
-
-
-def env_for(scenario: str | Path | Any, aircraft: str | None = None) -> gym.Env:
-    """The project env on ``scenario`` (a path, a name in scenarios/ or a Scenario), through :func:`make_env`."""
-    return make_env(scenario=scenario, aircraft=aircraft)()
+__all__ = ["EpisodeObserver", "EpisodeResult", "EpisodeStart", "Policy", "env_for", "make_env", "run_episode"]
 
 
 class Policy(Protocol):
