@@ -120,7 +120,7 @@ class FrameRenderer:
             zone_size_m, track[-1].r_det_m, aircraft, reason)
         fig = self._fig
         fig.clear()
-        ax = fig.add_axes((0.1, 0.07, 0.87, 0.87))
+        ax = fig.add_axes((0.12, 0.07, 0.85, 0.87))
         draw_episode(ax, tracks)
         half_e, half_n = zone_size_m[0] / 2 * _KM, zone_size_m[1] / 2 * _KM
         ax.set_aspect("equal", adjustable="box")  # the whole zone, the same view in every frame
