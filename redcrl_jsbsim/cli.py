@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 
 from redcrl_jsbsim import __version__
+from redcrl_jsbsim.errors import ConfigError
+from redcrl_jsbsim.validate import check_seed
 
 
 def add_version(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
@@ -43,3 +45,10 @@ def positive_float(text: str) -> float:
         raise argparse.ArgumentTypeError(f"a positive number, got {text}")
     return value
 
+
+def seed(text: str) -> int:
+    """argparse type: a seed, an integer 0..2**63-1."""
+    try:
+        return check_seed(int(text), None)
+    except (ValueError, ConfigError):
+        raise argparse.ArgumentTypeError(f"an integer 0..2**63-1, got {text!r}") from None

@@ -152,7 +152,7 @@ def test_malformed_definition_names_file_and_field(tmp_path: Path) -> None:
     with pytest.raises(ConfigError, match=r"badtype.yaml: envelope.alt_min_m: Input should be a valid number"):
         load_aircraft("badtype", tmp_path)
     (tmp_path / "broken.yaml").write_text("name: [unclosed\n")
-    with pytest.raises(ConfigError, match=r"broken.yaml: not valid YAML"):
+    with pytest.raises(ConfigError, match=r"broken.yaml: valid YAML"):
         load_aircraft("broken", tmp_path)
     _write_definition(tmp_path, "nomodel", model="no_such_model")
     with pytest.raises(ConfigError, match=r"nomodel.yaml: model: no JSBSim model 'no_such_model'"):

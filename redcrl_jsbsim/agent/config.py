@@ -11,12 +11,14 @@ authors' reference values. YAML/JSON config files and CLI flags are applied with
 from __future__ import annotations
 
 import dataclasses
+import os
 import typing
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
 from redcrl_jsbsim.errors import ConfigError
+from redcrl_jsbsim.validate import is_real
 
 NetworkKind = Literal["mlp", "lstm", "blpn"]
 ReplayKind = Literal["uniform", "prioritized", "mfte"]
@@ -195,8 +197,10 @@ def _scalar(source: str | Path | None, name: str, kind: type, value: Any) -> Any
         if isinstance(value, int) and not isinstance(value, bool):
             return value
     elif kind is float:
-        if isinstance(value, (int, float)) and not isinstance(value, bool):
+        if is_real(value):
             return float(value)
+        if isinstance(value, float):
+            raise ConfigError(source, name, f"a finite number, got {value!r}")
     elif kind is str:
         if isinstance(value, str):
             return value
@@ -218,32 +222,57 @@ def apply_overrides(config: AgentConfig, overrides: dict[str, Any], source: str 
     return result
 
 
+_BIG = 10**9
+#: Integer fields: (smallest, largest) value. Upper bounds keep a typo from allocating or looping for hours.
+INT_RANGES: dict[str, tuple[int, int]] = {
+    "history_len": (1, 1000), "lstm_hidden": (1, 4096), "actor_lstm_layers": (1, 16), "critic_lstm_layers": (1, 16),
+    "o1_hidden": (1, 4096), "o1_dim": (0, 1000), "policy_delay": (1, 1000), "n_step": (1, 1000),
+    "batch_size": (1, 65536), "buffer_size": (1, 10**8), "dsr_window": (1, 10**6), "update_every": (1, 10**6),
+    "updates_per_step": (1, 1000), "checkpoint_every": (1, 10**6), "torch_threads": (1, 256),
+    "rescore_every": (0, _BIG), "learning_starts": (0, _BIG), "noise_reset_every": (0, _BIG),
+}
+#: Float fields: (low, high, low is exclusive). All must be finite.
+FLOAT_RANGES: dict[str, tuple[float, float, bool]] = {
+    "gamma": (0.0, 1.0, True), "tau": (0.0, 1.0, True), "csr": (0.0, 1.0, True),
+    "lr_actor": (0.0, 1.0, True), "lr_critic": (0.0, 1.0, True), "alpha": (0.0, 10.0, True),
+    "noise_decay": (0.0, 10.0, True), "target_noise": (0.0, 10.0, False), "target_noise_clip": (0.0, 10.0, False),
+    "weight_decay": (0.0, 1.0, False), "preact_penalty": (0.0, 1e3, False), "max_grad_norm": (0.0, 1e6, False),
+    "grad_clip_value": (0.0, 1e6, False),
+    "beta0": (0.0, 1.0, False), "beta_increment": (0.0, 1.0, False), "noise_sigma": (0.0, 10.0, False),
+    "noise_sigma_min": (0.0, 10.0, False), "ou_theta": (0.0, 1.0, False), "mfte_k1": (0.0, 1e3, False),
+    "mfte_k2": (0.0, 1e3, False), "mfte_lambda": (0.0, 1e3, False),
+}
+REPLAY_BYTES_PER_STEP = 256
+"""Generous estimate of the replay's memory per stored step (observation, action, flags, priority trees)."""
+
+
+def physical_memory_bytes() -> int:
+    """RAM of this machine (0 where the OS does not say)."""
+    try:
+        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (AttributeError, ValueError, OSError):
+        return 0
+
+
 def validate(config: AgentConfig, source: str | Path | None = None) -> None:
     """Ranges and combinations that would otherwise fail deep inside torch or the loop."""
-    positive_ints = ("history_len", "lstm_hidden", "actor_lstm_layers", "critic_lstm_layers", "o1_hidden",
-                     "policy_delay", "n_step", "batch_size", "buffer_size", "dsr_window",
-                     "update_every", "updates_per_step", "checkpoint_every", "torch_threads")
-    for name in positive_ints:
-        if getattr(config, name) < 1:
-            raise ConfigError(source, name, f"an integer >= 1, got {getattr(config, name)}")
-    for name in ("rescore_every", "learning_starts", "o1_dim", "noise_reset_every"):
-        if getattr(config, name) < 0:
-            raise ConfigError(source, name, f"an integer >= 0, got {getattr(config, name)}")
-    if not config.hidden or any(h < 1 for h in config.hidden):
-        raise ConfigError(source, "hidden", f"a non-empty list of layer widths >= 1, got {list(config.hidden)}")
+    for name, (low, high) in INT_RANGES.items():
+        if not low <= getattr(config, name) <= high:
+            raise ConfigError(source, name, f"an integer {low}..{high}, got {getattr(config, name)}")
+    for name, (low, high, open_low) in FLOAT_RANGES.items():
+        value = getattr(config, name)
+        if value is not None and not (low < value <= high if open_low else low <= value <= high):
+            raise ConfigError(source, name, f"a number in {'(' if open_low else '['}{low:g}, {high:g}], got {value}")
+    if not 1 <= len(config.hidden) <= 16 or any(not 1 <= h <= 8192 for h in config.hidden):
+        raise ConfigError(source, "hidden", f"1..16 layer widths 1..8192, got {list(config.hidden)}")
     if config.n_critics not in (1, 2):
         raise ConfigError(source, "n_critics", f"1 or 2, got {config.n_critics}")
-    for name in ("gamma", "tau", "csr"):
-        if getattr(config, name) is not None and not 0.0 < getattr(config, name) <= 1.0:
-            raise ConfigError(source, name, f"a number in (0, 1], got {getattr(config, name)}")
-    for name in ("lr_actor", "lr_critic", "alpha", "noise_decay"):
-        if getattr(config, name) <= 0.0:
-            raise ConfigError(source, name, f"a number > 0, got {getattr(config, name)}")
-    for name in ("target_noise", "target_noise_clip", "weight_decay", "preact_penalty", "max_grad_norm", "grad_clip_value", "beta0", "beta_increment",
-                 "noise_sigma", "noise_sigma_min", "ou_theta", "mfte_k1", "mfte_k2", "mfte_lambda"):
-        if getattr(config, name) < 0.0:
-            raise ConfigError(source, name, f"a number >= 0, got {getattr(config, name)}")
-    if any(w < 0 for w in config.mfte_weights) or sum(config.mfte_weights) <= 0:
-        raise ConfigError(source, "mfte_weights", f"three weights >= 0 with a positive sum, got {list(config.mfte_weights)}")
+    if any(not 0 <= w <= 1e3 for w in config.mfte_weights) or sum(config.mfte_weights) <= 0:
+        raise ConfigError(source, "mfte_weights", f"three weights 0..1000 with a positive sum, got {list(config.mfte_weights)}")
     if config.batch_size > config.buffer_size:
         raise ConfigError(source, "batch_size", f"at most buffer_size ({config.buffer_size}), got {config.batch_size}")
+    memory = physical_memory_bytes()
+    if memory and config.buffer_size * REPLAY_BYTES_PER_STEP > memory // 2:
+        raise ConfigError(source, "buffer_size", f"a replay that fits in half of this machine's "
+                          f"{memory / 2**30:.0f} GiB memory (at most {memory // 2 // REPLAY_BYTES_PER_STEP} steps), "
+                          f"got {config.buffer_size}")

@@ -8,14 +8,17 @@ JSBSim model under ``aircraft/models/<model>/``); no Python changes.
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
+from typing import Annotated
 
 import jsbsim
-import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, Strict, ValidationError, model_validator
 
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.paths import AIRCRAFT_DIR, check_data_dir
+from redcrl_jsbsim.safe_yaml import read_mapping
+from redcrl_jsbsim.validate import Real
 
 #: The data JSBSim's package bundles (aircraft/, engine/, systems/), found from the module itself:
 #: jsbsim.get_default_root_dir() searches only site.getsitepackages() and fails when jsbsim is
@@ -27,16 +30,16 @@ PROJECT_MODELS_SUBDIR = "models"
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class Envelope(_Strict):
     """Where the aircraft trims at the reset and may fly; outside it the core reports OUT_OF_ENVELOPE."""
 
-    alt_min_m: float
-    alt_max_m: float
-    tas_min_mps: float = Field(gt=0)
-    tas_max_mps: float = Field(gt=0)
+    alt_min_m: Real
+    alt_max_m: Real
+    tas_min_mps: Real = Field(gt=0)
+    tas_max_mps: Real = Field(gt=0)
 
     @model_validator(mode="after")
     def _ordered(self) -> "Envelope":
@@ -50,12 +53,12 @@ class Envelope(_Strict):
 class Limits(_Strict):
     """Hard limits of the autopilot: command clip, roll rate, g and angle-of-attack protection."""
 
-    nz_max_g: float = Field(gt=0, description="bound of the steering load factor command |n_z|")
-    roll_rate_max_dps: float = Field(gt=0)
-    n_max_g: float = Field(gt=1, description="largest normal load factor the autopilot commands")
-    n_min_g: float = Field(lt=1, description="smallest normal load factor the autopilot commands")
-    alpha_protect_deg: float = Field(description="angle of attack where the load-factor command starts to be cut")
-    alpha_max_deg: float = Field(description="stall angle of attack: never to be reached")
+    nz_max_g: Real = Field(gt=0, description="bound of the steering load factor command |n_z|")
+    roll_rate_max_dps: Real = Field(gt=0)
+    n_max_g: Real = Field(gt=1, description="largest normal load factor the autopilot commands")
+    n_min_g: Real = Field(lt=1, description="smallest normal load factor the autopilot commands")
+    alpha_protect_deg: Real = Field(description="angle of attack where the load-factor command starts to be cut")
+    alpha_max_deg: Real = Field(description="stall angle of attack: never to be reached")
 
     @model_validator(mode="after")
     def _consistent(self) -> "Limits":
@@ -69,39 +72,39 @@ class Limits(_Strict):
 class AutopilotGains(_Strict):
     """Gains of the n_z autopilot (SI units; 'norm' is a normalised JSBSim control, -1..1)."""
 
-    nz_prefilter_tau_s: float = Field(gt=0, description="first-order prefilter on the load-factor command")
-    ki_turn: float = Field(ge=0, description="turn trim: bank-command n_z per g*s of turn error (V psidot / g)")
-    turn_trim_max_g: float = Field(ge=0, description="bound of the turn trim")
-    turn_trim_gate_deg: float = Field(gt=0, description="turn trim integrates only within this bank error")
-    kp_nz: float = Field(description="elevator norm per g of load-factor error")
-    ki_nz: float = Field(description="elevator norm per g*s")
-    k_pitch_rate: float = Field(0.0, description="elevator norm per rad/s of pitch rate (damping)")
-    k_bank: float = Field(gt=0, description="roll-rate command per rad of bank error, 1/s")
-    k_roll_ff: float = Field(0.0, description="aileron norm per rad/s of bank-rate command (feedforward)")
-    kp_roll_rate: float = Field(description="aileron norm per rad/s of bank-rate error")
-    ki_roll_rate: float = Field(description="aileron norm per rad")
-    kp_beta: float = Field(description="rudder norm per rad of sideslip")
-    ki_beta: float = Field(description="rudder norm per rad*s of sideslip")
-    k_turn_yaw_rate: float = Field(0.0, description="rudder norm per rad/s of the coordinated-turn yaw rate (feedforward)")
-    rudder_cmd_max: float = Field(1.0, gt=0, description="bound of the rudder command (beyond 1 only for FBW inputs)")
-    k_alt: float = Field(gt=0, description="vertical-speed command per metre of altitude error, 1/s")
-    vs_max_mps: float = Field(gt=0, description="bound of the vertical-speed command")
-    kp_vs: float = Field(description="vertical load-factor correction per m/s of vertical-speed error, g*s/m")
-    ki_vs: float = Field(description="vertical load-factor correction per metre, g/m")
-    dn_max_g: float = Field(gt=0, description="bound of the altitude-hold vertical load-factor correction")
-    k_alpha: float = Field(ge=0, description="load-factor cut per degree beyond alpha_protect_deg")
-    kp_tas: float = Field(description="throttle per m/s of airspeed error")
-    ki_tas: float = Field(description="throttle per metre of airspeed error")
+    nz_prefilter_tau_s: Real = Field(gt=0, description="first-order prefilter on the load-factor command")
+    ki_turn: Real = Field(ge=0, description="turn trim: bank-command n_z per g*s of turn error (V psidot / g)")
+    turn_trim_max_g: Real = Field(ge=0, description="bound of the turn trim")
+    turn_trim_gate_deg: Real = Field(gt=0, description="turn trim integrates only within this bank error")
+    kp_nz: Real = Field(description="elevator norm per g of load-factor error")
+    ki_nz: Real = Field(description="elevator norm per g*s")
+    k_pitch_rate: Real = Field(0.0, description="elevator norm per rad/s of pitch rate (damping)")
+    k_bank: Real = Field(gt=0, description="roll-rate command per rad of bank error, 1/s")
+    k_roll_ff: Real = Field(0.0, description="aileron norm per rad/s of bank-rate command (feedforward)")
+    kp_roll_rate: Real = Field(description="aileron norm per rad/s of bank-rate error")
+    ki_roll_rate: Real = Field(description="aileron norm per rad")
+    kp_beta: Real = Field(description="rudder norm per rad of sideslip")
+    ki_beta: Real = Field(description="rudder norm per rad*s of sideslip")
+    k_turn_yaw_rate: Real = Field(0.0, description="rudder norm per rad/s of the coordinated-turn yaw rate (feedforward)")
+    rudder_cmd_max: Real = Field(1.0, gt=0, description="bound of the rudder command (beyond 1 only for FBW inputs)")
+    k_alt: Real = Field(gt=0, description="vertical-speed command per metre of altitude error, 1/s")
+    vs_max_mps: Real = Field(gt=0, description="bound of the vertical-speed command")
+    kp_vs: Real = Field(description="vertical load-factor correction per m/s of vertical-speed error, g*s/m")
+    ki_vs: Real = Field(description="vertical load-factor correction per metre, g/m")
+    dn_max_g: Real = Field(gt=0, description="bound of the altitude-hold vertical load-factor correction")
+    k_alpha: Real = Field(ge=0, description="load-factor cut per degree beyond alpha_protect_deg")
+    kp_tas: Real = Field(description="throttle per m/s of airspeed error")
+    ki_tas: Real = Field(description="throttle per metre of airspeed error")
 
 
 class InitialDefaults(_Strict):
     """Default initial conditions (the ones a bare ``reset()`` uses)."""
 
-    lat_deg: float = Field(ge=-90, le=90)
-    lon_deg: float = Field(ge=-180, le=180)
-    alt_m: float
-    tas_mps: float = Field(gt=0)
-    heading_deg: float
+    lat_deg: Real = Field(ge=-90, le=90)
+    lon_deg: Real = Field(ge=-180, le=180)
+    alt_m: Real
+    tas_mps: Real = Field(gt=0)
+    heading_deg: Real
 
 
 class AircraftSpec(_Strict):
@@ -110,8 +113,8 @@ class AircraftSpec(_Strict):
     name: str
     model: str = Field(description="JSBSim model name: aircraft/models/<model>/ first, then the bundled models")
     description: str = ""
-    retract_gear: bool = Field(True, description="raise the gear before trimming (harmless on fixed gear)")
-    settle_s: float = Field(gt=0, description="time after a step command from which the turn counts as settled")
+    retract_gear: Annotated[bool, Strict()] = Field(True, description="raise the gear before trimming (harmless on fixed gear)")
+    settle_s: Real = Field(gt=0, description="time after a step command from which the turn counts as settled")
     envelope: Envelope
     limits: Limits
     autopilot: AutopilotGains
@@ -136,16 +139,13 @@ def available_aircraft(aircraft_dir: Path = AIRCRAFT_DIR) -> list[str]:
 def load_aircraft(name: str, aircraft_dir: Path = AIRCRAFT_DIR) -> AircraftSpec:
     """Read ``<aircraft_dir>/<name>.yaml``; ConfigError names the file and field on any problem."""
     aircraft_dir = check_data_dir(aircraft_dir, "aircraft YAML files")
+    if not isinstance(name, str) or not re.fullmatch(r"[A-Za-z0-9_.-]{1,100}", name):
+        raise ConfigError(aircraft_dir, "aircraft", f"an aircraft name (letters, digits, _ . -), got {name!r}")
     path = aircraft_dir / f"{name}.yaml"
     if not path.is_file():
         known = ", ".join(available_aircraft(aircraft_dir)) or "none"
         raise ConfigError(aircraft_dir, "aircraft", f"unknown aircraft {name!r}; available: {known}")
-    try:
-        data = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        raise ConfigError(path, None, f"not valid YAML ({exc})") from None
-    if not isinstance(data, dict):
-        raise ConfigError(path, None, "expected a mapping of aircraft fields")
+    data = read_mapping(path, "aircraft")
     data.setdefault("name", name)
     data["source"] = str(path)
     try:

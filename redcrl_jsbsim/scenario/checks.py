@@ -121,12 +121,32 @@ def _extreme_headings(lo: float, hi: float) -> list[float]:
     return [lo, hi, *cardinals]
 
 
+def _threat_centres(s: Scenario) -> Iterator[tuple[float, float]]:
+    """Extreme threat centres: every launch-area corner and centre x both ends of the along and lateral ranges."""
+    t, (te, tn) = s.threats, s.target.start_m
+    (ce, cn), (w, h) = s.uav.launch_area.center_m, s.uav.launch_area.size_m
+    for ue, un in ((ce, cn), (ce - w / 2, cn - h / 2), (ce - w / 2, cn + h / 2), (ce + w / 2, cn - h / 2),
+                   (ce + w / 2, cn + h / 2)):
+        de, dn = te - ue, tn - un
+        length = math.hypot(de, dn)
+        left_e, left_n = (-dn / length, de / length) if length > 0 else (-1.0, 0.0)
+        for along in t.along_fraction:
+            for offset in t.lateral_offset_m:
+                yield ue + along * de + offset * left_e, un + along * dn + offset * left_n
+
+
 def _threat_problems(s: Scenario) -> Iterator[Problem]:
     t = s.threats
     if t.cutoff_radius_m[1] > t.influence_radius_m[0]:
         yield "threats.cutoff_radius_m", (
             f"cutoff radii at most the smallest influence radius ({t.influence_radius_m[0]:g} m), "
             f"got up to {t.cutoff_radius_m[1]:g} m"
+        )
+    outside = next(((e, n) for e, n in _threat_centres(s) if not _inside_zone(s, e, n)), None)
+    if outside is not None:
+        yield "threats.lateral_offset_m", (
+            f"threat areas inside the zone (+-{s.zone.size_m[0] / 2:g} m east, +-{s.zone.size_m[1] / 2:g} m north); "
+            f"a threat can be placed at ({outside[0]:.0f}, {outside[1]:.0f})"
         )
     if t.count == 0:
         return

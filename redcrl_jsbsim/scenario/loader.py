@@ -12,11 +12,11 @@ import typing
 from pathlib import Path
 from typing import Any
 
-import yaml
 from pydantic import BaseModel, ValidationError
 
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.paths import SCENARIOS_DIR, named_file
+from redcrl_jsbsim.safe_yaml import read_mapping
 from redcrl_jsbsim.scenario.checks import check_scenario
 from redcrl_jsbsim.scenario.schema import Scenario
 
@@ -41,31 +41,12 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
     return scenario
 
 
-def _read_yaml(path: Path) -> dict[str, Any]:
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ConfigError(path, None, "a scenario file; no such file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ConfigError(path, None, f"a readable UTF-8 text file ({exc.__class__.__name__}: {exc})") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
-        problem = getattr(exc, "problem", None) or str(exc)
-        raise ConfigError(path, None, f"valid YAML; {problem}{where}") from None
-    if not isinstance(data, dict):
-        raise ConfigError(path, None, f"a YAML mapping of scenario sections, got {type(data).__name__}")
-    return data
-
-
 def _read_merged(path: Path, chain: tuple[Path, ...]) -> dict[str, Any]:
     resolved = path.resolve()
     if resolved in chain:
         cycle = " -> ".join(p.name for p in (*chain, resolved))
         raise ConfigError(path, "base", f"a base chain without cycles, got {cycle}")
-    data = _read_yaml(path)
+    data = read_mapping(path, "scenario")
     base = data.pop("base", None)
     if base is None:
         return data

@@ -14,6 +14,9 @@ from pathlib import Path
 from typing import Annotated, Any, Literal, Union
 
 from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, PrivateAttr, model_validator
+from pydantic import Strict as StrictType
+
+from redcrl_jsbsim.validate import Int, Real
 
 
 def _scalar_to_pair(value: Any) -> Any:
@@ -29,56 +32,69 @@ def _ordered(pair: tuple[float, float]) -> tuple[float, float]:
     return pair
 
 
+MAX_DISTANCE_M = 1e6
+"""Largest zone side, coordinate, radius or sensor range (1000 km; the default zone is 100 km)."""
+MAX_SPEED_MPS = 1000.0
+"""Fastest target or threat."""
+MAX_WEIGHT = 1e6
+"""Largest magnitude of a reward weight."""
+
+
 def _range(**bounds: float) -> Any:
     """A ``[lo, hi]`` range whose two ends both satisfy ``bounds`` (ge, gt, le, lt)."""
-    end = Annotated[float, Field(**bounds)]
+    end = Annotated[Real, Field(**bounds)]
     return Annotated[tuple[end, end], BeforeValidator(_scalar_to_pair), AfterValidator(_ordered)]
 
 
-PositiveRange = _range(gt=0)
-NonNegativeRange = _range(ge=0)
+PositiveRange = _range(gt=0, le=MAX_DISTANCE_M)
+NonNegativeRange = _range(ge=0, le=MAX_DISTANCE_M)
+SpeedRange = _range(ge=0, le=MAX_SPEED_MPS)
 FractionRange = _range(ge=0, le=1)
 AngleRange = _range(ge=-360, le=360)
-Point = tuple[float, float]
-PositiveFloat = Annotated[float, Field(gt=0)]
+Coordinate = Annotated[Real, Field(ge=-MAX_DISTANCE_M, le=MAX_DISTANCE_M)]
+Point = tuple[Coordinate, Coordinate]
+Distance = Annotated[Real, Field(gt=0, le=MAX_DISTANCE_M)]
+Weight = Annotated[Real, Field(ge=-MAX_WEIGHT, le=MAX_WEIGHT)]
+Text = Annotated[str, StrictType(), Field(max_length=10_000)]
 
 
 class Strict(BaseModel):
     """Base of every section: unknown keys are errors; loaded scenarios are immutable."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class Reference(Strict):
     """Origin of the local east-north-up frame (the centre of the mission zone)."""
 
-    lat_deg: float = Field(ge=-80, le=80)
-    lon_deg: float = Field(ge=-180, le=180)
+    lat_deg: Real = Field(ge=-80, le=80)
+    lon_deg: Real = Field(ge=-180, le=180)
 
 
 class Timing(Strict):
-    physics_hz: PositiveFloat = 120.0
-    decision_period_s: PositiveFloat = 0.1
-    time_limit_s: PositiveFloat
+    physics_hz: Real = Field(120.0, gt=0, le=1000)
+    """JSBSim steps per second; at most 1000 (an episode's cost grows with it)."""
+    decision_period_s: Real = Field(0.1, gt=0, le=10)
+    time_limit_s: Real = Field(gt=0, le=7200)
 
 
 class Zone(Strict):
     """Rectangle centred on the reference point; leaving it or the altitude band ends the episode."""
 
-    size_m: tuple[PositiveFloat, PositiveFloat]
-    alt_min_m: float = Field(ge=0)
-    alt_max_m: PositiveFloat
+    size_m: tuple[Distance, Distance]
+    alt_min_m: Real = Field(ge=0, le=100_000)
+    alt_max_m: Real = Field(gt=0, le=100_000)
 
 
 class Rect(Strict):
     center_m: Point
-    size_m: tuple[Annotated[float, Field(ge=0)], Annotated[float, Field(ge=0)]]
+    size_m: tuple[Annotated[Real, Field(ge=0, le=MAX_DISTANCE_M)], Annotated[Real, Field(ge=0, le=MAX_DISTANCE_M)]]
 
 
 class Uav(Strict):
     launch_area: Rect
     altitude_m: PositiveRange
-    tas_mps: PositiveRange
+    tas_mps: _range(gt=0, le=MAX_SPEED_MPS)
     heading_offset_deg: _range(ge=-180, le=180) = (0.0, 0.0)
     """Initial heading relative to the bearing of the target's start."""
 
@@ -89,7 +105,7 @@ class Stationary(Strict):
 
 class ConstantVelocity(Strict):
     kind: Literal["constant_velocity"]
-    speed_mps: NonNegativeRange
+    speed_mps: SpeedRange
     heading_deg: AngleRange
 
 
@@ -97,8 +113,8 @@ class Waypoints(Strict):
     """Absolute route (ENU metres) driven after the start point."""
 
     kind: Literal["waypoints"]
-    speed_mps: NonNegativeRange
-    waypoints_m: list[Point] = Field(min_length=1)
+    speed_mps: SpeedRange
+    waypoints_m: list[Point] = Field(min_length=1, max_length=1000)
     at_end: Literal["stop", "loop", "reverse"] = "loop"
 
 
@@ -106,18 +122,18 @@ class RandomHeading(Strict):
     """Constant speed; every ``change_interval_s`` the heading changes by U(-max, max)."""
 
     kind: Literal["random_heading"]
-    speed_mps: NonNegativeRange
+    speed_mps: SpeedRange
     heading_deg: AngleRange
-    change_interval_s: PositiveFloat
-    max_change_deg: float = Field(gt=0, le=180)
+    change_interval_s: Real = Field(ge=0.01, le=1e6)
+    max_change_deg: Real = Field(gt=0, le=180)
 
 
 class Patrol(Strict):
     """Loop through waypoints given as offsets from the drawn start, turned by ``rotation_deg``."""
 
     kind: Literal["patrol"]
-    speed_mps: NonNegativeRange
-    offsets_m: list[Point] = Field(min_length=1)
+    speed_mps: SpeedRange
+    offsets_m: list[Point] = Field(min_length=1, max_length=1000)
     rotation_deg: AngleRange = (0.0, 360.0)
 
 
@@ -139,7 +155,7 @@ class Threats(Strict):
     ``s ~ along_fraction`` and ``o ~ lateral_offset_m`` (positive = left of the line).
     """
 
-    count: int = Field(ge=0, le=64)
+    count: Int = Field(ge=0, le=64)
     along_fraction: FractionRange
     lateral_offset_m: _range(ge=-1e6, le=1e6)
     influence_radius_m: PositiveRange
@@ -150,13 +166,13 @@ class Threats(Strict):
 class Sensor(Strict):
     """Front-hemisphere sensor: sectors left [-az, -f), front [-f, f], right (f, az]."""
 
-    range_m: PositiveFloat
-    azimuth_deg: float = Field(90.0, gt=0, le=90)
-    front_half_width_deg: float = Field(30.0, gt=0, lt=90)
+    range_m: Distance
+    azimuth_deg: Real = Field(90.0, gt=0, le=90)
+    front_half_width_deg: Real = Field(30.0, gt=0, lt=90)
 
 
 class Mission(Strict):
-    r_det_m: PositiveFloat
+    r_det_m: Distance
     """Success when the horizontal distance to the target is at most this (the final curriculum stage)."""
 
 
@@ -166,23 +182,23 @@ class Curriculum(Strict):
     ``r_det_min_m`` is the scenario's own ``mission.r_det_m``; it may be omitted in the file.
     """
 
-    r_det_min_m: PositiveFloat
-    r_det_max_m: PositiveFloat
-    n_stages: int = Field(ge=1, le=100)
+    r_det_min_m: Distance
+    r_det_max_m: Distance
+    n_stages: Int = Field(ge=1, le=100)
 
 
 class BasicReward(Strict):
-    success: float = 10.0
-    takeover: float = -1.0
-    failure: float = -1.0
+    success: Weight = 10.0
+    takeover: Weight = -1.0
+    failure: Weight = -1.0
 
 
 class PotentialWeights(Strict):
     """Weights of Phi_d, Phi_psi and Phi_thr, and the range over which Phi_thr's f_norm runs."""
 
-    distance: float = 1.0
-    azimuth: float = 1.0
-    threat: float = 1.0
+    distance: Weight = 1.0
+    azimuth: Weight = 1.0
+    threat: Weight = 1.0
     threat_range: Literal["sensor", "influence"] = "sensor"
     """sensor: f_norm(d) over [0, sensor range], every sensed threat lowers Phi; influence: over the threat's
     [cutoff, influence] radii, so Phi_thr is 0 outside the influence radius and -1/2 at the cutoff."""
@@ -191,28 +207,29 @@ class PotentialWeights(Strict):
 class EventRewards(Strict):
     """Immediate reward r_j of the six events (paper Table 1)."""
 
-    los_lock_in: float = 1.0
-    approach: float = 1.0
-    front_threat_gone: float = 1.0
-    fewer_threats: float = 1.0
-    los_unlock: float = -1.0
-    new_threat: float = -1.0
+    los_lock_in: Weight = 1.0
+    approach: Weight = 1.0
+    front_threat_gone: Weight = 1.0
+    fewer_threats: Weight = 1.0
+    los_unlock: Weight = -1.0
+    new_threat: Weight = -1.0
 
 
 class Reward(Strict):
-    gamma: float = Field(0.9, gt=0, le=1)
+    gamma: Real = Field(0.9, gt=0, le=1)
     """Discount used in the shaping term; set it to the agent's gamma to keep the optimal policy."""
     basic: BasicReward = BasicReward()
     potential: PotentialWeights = PotentialWeights()
     events: EventRewards = EventRewards()
-    event_decay: PositiveFloat = 1.0
+    event_decay: Real = Field(1.0, gt=0, le=1e3)
     """An event pays r_j * exp(-event_decay * t), t = decisions since it last occurred."""
 
 
 class Scenario(Strict):
-    name: str = Field(min_length=1)
-    description: str = ""
-    aircraft: str = Field("f16", min_length=1)
+    name: Annotated[Text, Field(min_length=1, max_length=200)]
+    description: Text = ""
+    aircraft: Annotated[str, StrictType(), Field(pattern=r"^[A-Za-z0-9_.-]{1,100}$")] = "f16"
+    """A name in aircraft/ (letters, digits, ``_ . -``; no path)."""
     reference: Reference
     timing: Timing
     zone: Zone
