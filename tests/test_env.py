@@ -226,7 +226,7 @@ def test_moving_threats_and_target_move_with_the_episode() -> None:
 
 def test_bad_actions_and_render_mode(quick: LRGDEEnv) -> None:
     quick.reset(seed=0)
-    with pytest.raises(ValueError, match="NaN"):
+    with pytest.raises(ValueError, match="finite"):
         quick.step(np.array([np.nan], dtype=np.float32))
     obs, *_, info = quick.step(np.array([7.0], dtype=np.float32))  # clipped like the space
     assert info["nz_cmd_g"] == quick.nz_max_g

@@ -85,19 +85,27 @@ def test_train_py_resume_matches_a_straight_run(tmp_path: Path, capsys: pytest.C
     assert strip(RunDir(tmp_path / "a").read_csv()) == strip(RunDir(tmp_path / "b").read_csv())
 
 
-def test_ctrl_c_checkpoints_and_the_run_continues(tmp_path: Path) -> None:
+def test_ctrl_c_finishes_the_episode_and_the_run_continues_exactly(tmp_path: Path) -> None:
+    straight, run_a = new_run(tmp_path, "a")
+    log_a = recorder(straight)
+    train(straight, run_a, episodes=3, progress=False)
+    straight.close()
+
     trainer, run = new_run(tmp_path, "c")
+    log_c = recorder(trainer)
     # A real SIGINT in the middle of episode 2 (update 70 of ~41 per episode).
     trainer.update_hooks.append(lambda n, r: os.kill(os.getpid(), signal.SIGINT) if n == 70 else None)
     assert train(trainer, run, episodes=5, progress=False) == "interrupted"
-    assert trainer.stop_requested and trainer.episode == 1  # the cut episode is not counted
-    assert len(run.read_csv()) == 1
+    assert trainer.stop_requested and trainer.episode == 2  # the cut episode ran to its end and counts
+    assert len(run.read_csv()) == 2
     steps_at_stop = trainer.env_steps
     trainer.close()
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # handler restored
 
     resumed = Trainer.from_checkpoint(run.checkpoint_file, CPU)
-    assert resumed.episode == 1 and resumed.env_steps == steps_at_stop
+    log_resumed = recorder(resumed)
+    assert resumed.episode == 2 and resumed.env_steps == steps_at_stop
     assert train(resumed, run, episodes=3, progress=False) == "done"
     assert [r["episode"] for r in run.read_csv()] == ["1", "2", "3"]
+    assert log_c + log_resumed == log_a  # update by update as if never interrupted
     resumed.close()

@@ -23,7 +23,7 @@ import gymnasium as gym
 
 from redcrl_jsbsim.agent.agent import Agent, resolve_device, set_cpu_threads
 from redcrl_jsbsim.atomic import write_atomically
-from redcrl_jsbsim.cli import add_version, positive_int
+from redcrl_jsbsim.cli import add_version, non_negative_int, positive_float, positive_int, seed
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.guidance import RandomPolicy, ScriptedGuidance
 from redcrl_jsbsim.paths import RUNS_DIR
@@ -31,6 +31,8 @@ from redcrl_jsbsim.runner import EpisodeObserver, EpisodeResult, Policy, format_
 from redcrl_jsbsim.runner.comparison import write_comparison
 from redcrl_jsbsim.runner.rollout import env_for
 from redcrl_jsbsim.runner.sweep import parse_range, sweep_table, threat_sweep
+from redcrl_jsbsim.scenario.schema import MAX_THREATS
+from redcrl_jsbsim.validate import MAX_SEED, check_output_dir
 
 POLICIES = ("scripted", "pursuit", "random", "checkpoint")
 
@@ -48,7 +50,7 @@ def build_parser() -> argparse.ArgumentParser:
                         help="repeat the evaluation for each number of threats, e.g. 5..10 (paper Table 4)")
     parser.add_argument("--runs", nargs="+", metavar="RUN_DIR", default=None,
                         help="compare training runs instead: Tables 2 and 5, DSR plot (and Table 3 with --test-episodes)")
-    parser.add_argument("--test-episodes", type=int, default=0, metavar="N",
+    parser.add_argument("--test-episodes", type=non_negative_int, default=0, metavar="N",
                         help="with --runs: test each run's checkpoint on N episodes for Table 3 and AIT (default: 0)")
     parser.add_argument("--out", metavar="DIR", default=None,
                         help="where --runs writes its tables and plot (default: runs/comparison) and "
@@ -56,10 +58,10 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--scenario", default="lrgde_default",
                         help="scenario YAML file or a name in scenarios/ (default: %(default)s)")
     parser.add_argument("--episodes", type=positive_int, default=100, help="number of episodes (default: 100)")
-    parser.add_argument("--seed", type=int, default=0, help="seed of the first episode (default: 0)")
+    parser.add_argument("--seed", type=seed, default=0, help="seed of the first episode, 0..2**63-1 (default: 0)")
     parser.add_argument("--aircraft", default=None, help="override the scenario's aircraft")
-    parser.add_argument("--n-threats", type=int, default=None, help="override the scenario's number of threats")
-    parser.add_argument("--r-det-m", type=float, default=None, help="override the detection range R_det (m)")
+    parser.add_argument("--n-threats", type=non_negative_int, default=None, help="override the scenario's number of threats")
+    parser.add_argument("--r-det-m", type=positive_float, default=None, help="override the detection range R_det (m)")
     parser.add_argument("--record", metavar="DIR", default=None,
                         help="save every episode to DIR/episode_<i>_seed_<s>.npz (replay: python -m redcrl_jsbsim.replay)")
     parser.add_argument("--mavlink", metavar="ENDPOINT", default=None,
@@ -148,6 +150,20 @@ def sweep(args: argparse.Namespace, env: gym.Env, policy: Policy) -> int:
     return 0
 
 
+def check_arguments(args: argparse.Namespace) -> None:
+    """Everything that can be checked before a simulation: ranges, seeds and where the outputs go."""
+    if args.threat_sweep is not None:
+        parse_range(args.threat_sweep)
+    if args.n_threats is not None and args.n_threats > MAX_THREATS:
+        raise ConfigError(None, "--n-threats", f"an integer 0..{MAX_THREATS}, got {args.n_threats}")
+    if args.seed + args.episodes - 1 > MAX_SEED:
+        raise ConfigError(None, "--seed", f"seeds up to {MAX_SEED} for all {args.episodes} episodes, got {args.seed}")
+    if args.runs or (args.threat_sweep is not None and args.out):
+        check_output_dir(out_dir(args), "--out")
+    if args.record is not None:
+        check_output_dir(args.record, "--record")
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     if args.policy is None:
@@ -158,10 +174,9 @@ def main(argv: list[str] | None = None) -> int:
         if (args.runs or args.threat_sweep is not None) and (args.record or args.mavlink):
             mode = "--runs" if args.runs else "--threat-sweep"
             raise ConfigError(None, "--record/--mavlink", f"a plain evaluation; {mode} does not record or stream")
+        check_arguments(args)
         if args.runs:
             return compare_runs(args)
-        if args.threat_sweep is not None:
-            parse_range(args.threat_sweep)  # a malformed range fails before any simulation
         env = make_env(args)
         policy = make_policy(args, env)
         if args.threat_sweep is not None:

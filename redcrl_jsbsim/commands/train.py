@@ -10,32 +10,37 @@ device) and any hyper-parameter of redcrl_jsbsim/agent/config.py; flags
 override it, ``--set NAME=VALUE`` overrides one hyper-parameter. The run
 directory gets config.yaml (resolved: rerun with ``--config RUN_DIR/config.yaml``),
 episodes.csv, tb/ (TensorBoard) and ckpt/latest.pt. Bad input prints
-``error: ...`` and exits with status 2 before anything is written.
+``error: ...`` and exits with status 2 before anything is written; a run that
+fails before its first checkpoint removes its directory again.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
+import shutil
 import sys
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from redcrl_jsbsim.agent.agent import resolve_device, set_cpu_threads
-from redcrl_jsbsim.agent.checkpoint import resolve
-from redcrl_jsbsim.agent.config import apply_overrides
+from redcrl_jsbsim.agent.checkpoint import load_checkpoint
+from redcrl_jsbsim.agent.config import AgentConfig, apply_overrides
 from redcrl_jsbsim.agent.presets import PRESETS, make_config
-from redcrl_jsbsim.cli import add_version, positive_float, positive_int
+from redcrl_jsbsim.atomic import remove_stale_temps
+from redcrl_jsbsim.cli import add_version, positive_float, positive_int, seed
 from redcrl_jsbsim.commands.rollout_options import add_rollout_arguments, attach_observers, check_rollout_arguments
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.paths import CONFIGS_DIR, RUNS_DIR, named_file
 from redcrl_jsbsim.runner.metrics import training_metrics
+from redcrl_jsbsim.runner.resume import check_matches, check_run_fields, read_episode_rows, read_run_config
 from redcrl_jsbsim.runner.run_dir import RunDir, check_new_run_dir, default_run_dir
 from redcrl_jsbsim.runner.training import Trainer, train
+from redcrl_jsbsim.safe_yaml import parse_yaml, read_mapping
+from redcrl_jsbsim.validate import check_seed
 
 RUN_KEYS = ("algo", "scenario", "episodes", "seed", "device")
+DEVICES = ("auto", "cpu", "cuda")
+MAX_EPISODES = 10**9
 DEFAULTS: dict[str, Any] = {"scenario": "lrgde_quick", "episodes": 500, "seed": 0, "device": "auto"}
 
 
@@ -44,7 +49,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--algo", choices=list(PRESETS), help="preset to train (required unless in --config)")
     parser.add_argument("--scenario", help=f"scenario YAML file or name (default: {DEFAULTS['scenario']})")
     parser.add_argument("--episodes", type=positive_int, help="total episodes of the run (default: 500)")
-    parser.add_argument("--seed", type=int, help="seed of everything in the run (default: 0)")
+    parser.add_argument("--seed", type=seed, help="seed of everything in the run, 0..2**63-1 (default: 0)")
     parser.add_argument("--max-minutes", type=positive_float, metavar="M",
                         help="also stop once the run has trained M minutes of wall time (summed over resumes)")
     parser.add_argument("--config", type=Path,
@@ -53,28 +58,15 @@ def build_parser() -> argparse.ArgumentParser:
                         help="override one hyper-parameter (repeatable), e.g. --set batch_size=64")
     parser.add_argument("--resume", type=Path, metavar="RUN_DIR", help="continue the run in RUN_DIR from its checkpoint")
     parser.add_argument("--run-dir", type=Path, help="directory of a new run (default: runs/<algo>_<scenario>_seed<S>)")
-    parser.add_argument("--device", choices=("auto", "cpu", "cuda"), help="auto = CUDA when present (default)")
+    parser.add_argument("--device", choices=DEVICES, help="auto = CUDA when present (default)")
     parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     add_rollout_arguments(parser)
     return add_version(parser)
 
 
-
 def read_config_file(path: Path) -> dict[str, Any]:
     """A mapping from a YAML or JSON file (ConfigError naming the file otherwise)."""
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ConfigError(path, None, f"a readable config file ({exc.strerror})") from None
-    try:
-        data = json.loads(text) if path.suffix == ".json" else yaml.safe_load(text)
-    except (yaml.YAMLError, json.JSONDecodeError) as exc:
-        raise ConfigError(path, None, f"valid {'JSON' if path.suffix == '.json' else 'YAML'} ({exc})") from None
-    if data is None:
-        return {}
-    if not isinstance(data, dict):
-        raise ConfigError(path, None, "a mapping of run keys and hyper-parameters")
-    return data
+    return read_mapping(path, "config", allow_empty=True)
 
 
 def parse_set(items: list[str]) -> dict[str, Any]:
@@ -82,11 +74,11 @@ def parse_set(items: list[str]) -> dict[str, Any]:
     out: dict[str, Any] = {}
     for item in items:
         name, sep, raw = item.partition("=")
-        if not sep or not name:
+        if not sep or not name.strip():
             raise ConfigError(None, "--set", f"NAME=VALUE, got {item!r}")
         try:
-            value = yaml.safe_load(raw)
-        except yaml.YAMLError:
+            value = parse_yaml(raw, "--set")
+        except ConfigError:
             value = raw
         if isinstance(value, str):
             try:
@@ -97,30 +89,46 @@ def parse_set(items: list[str]) -> dict[str, Any]:
     return out
 
 
+def check_run_keys(run: dict[str, Any], source: Path | None) -> None:
+    """algo, scenario, episodes, seed and device of a run, from a config file or the flags."""
+    if "algo" not in run:
+        raise ConfigError(source, "algo", f"an algorithm: pass --algo ({', '.join(PRESETS)})")
+    episodes = run["episodes"]
+    if isinstance(episodes, bool) or not isinstance(episodes, int) or not 1 <= episodes <= MAX_EPISODES:
+        raise ConfigError(source, "episodes", f"an integer 1..{MAX_EPISODES}, got {episodes!r}")
+    check_seed(run["seed"], source)
+    if not isinstance(run["scenario"], str) or not run["scenario"]:
+        raise ConfigError(source, "scenario", f"a scenario file or name, got {run['scenario']!r}")
+    if run["device"] not in DEVICES:
+        raise ConfigError(source, "device", f"one of {', '.join(DEVICES)}, got {run['device']!r}")
+
+
+def _hyper_parameters(mapping: dict[str, Any]) -> dict[str, Any]:
+    return {k: v for k, v in mapping.items() if k not in RUN_KEYS}
+
+
 def _new_run(args: argparse.Namespace) -> tuple[Trainer, RunDir, int]:
     if args.config:
         args.config = named_file(args.config, CONFIGS_DIR, "config files", (".yaml", ".yml", ".json"))
     file = read_config_file(args.config) if args.config else {}
     run = {**DEFAULTS, **{k: file[k] for k in RUN_KEYS if k in file}}
     run.update({k: getattr(args, k) for k in RUN_KEYS if getattr(args, k) is not None})
-    if "algo" not in run:
-        raise ConfigError(args.config, "algo", f"an algorithm: pass --algo ({', '.join(PRESETS)})")
-    for key, kind in (("episodes", int), ("seed", int), ("scenario", str)):
-        if not isinstance(run[key], kind) or isinstance(run[key], bool):
-            raise ConfigError(args.config, key, f"a {kind.__name__}, got {run[key]!r}")
-    config = make_config(run["algo"], {k: v for k, v in file.items() if k not in RUN_KEYS}, args.config)
+    check_run_keys(run, args.config)
+    config = make_config(run["algo"], _hyper_parameters(file), args.config)
     sets = parse_set(args.overrides)
     if "algo" in sets:
         raise ConfigError("--set", "algo", "chosen with --algo, not --set")
     config = apply_overrides(config, sets, "--set")
     device = resolve_device(str(run["device"]))
+    path = args.run_dir
+    if path is not None:
+        check_new_run_dir(path)  # before the env is built: a bad --run-dir costs nothing
     trainer = Trainer(config, run["scenario"], run["seed"], device)
     try:
-        path = args.run_dir or default_run_dir(RUNS_DIR, config.algo, trainer.env.unwrapped.scenario.name,
-                                               run["seed"])
+        path = path or default_run_dir(RUNS_DIR, config.algo, trainer.env.unwrapped.scenario.name, run["seed"])
         check_new_run_dir(path)
         run_dir = RunDir(path)
-        resolved = {"algo": config.algo, "scenario": str(run["scenario"]), "episodes": run["episodes"],
+        resolved = {"algo": config.algo, "scenario": trainer.scenario, "episodes": run["episodes"],
                     "seed": run["seed"], "device": str(run["device"]), **trainer.config.to_dict()}
         run_dir.create(resolved)
     except BaseException:
@@ -137,18 +145,29 @@ def _resumed_run(args: argparse.Namespace) -> tuple[Trainer, RunDir, int]:
         raise ConfigError(args.resume, ", ".join(changed), "left out with --resume: a resumed run keeps its "
                                                            "configuration, scenario and seed")
     run_dir = RunDir(args.resume)
-    if not run_dir.config_file.is_file():
-        raise ConfigError(args.resume, "--resume", f"a run directory made by train.py (no {run_dir.config_file.name})")
-    episodes = args.episodes or int(run_dir.read_config().get("episodes", DEFAULTS["episodes"]))
+    config = read_run_config(run_dir)
+    if args.algo is not None and args.algo != config["algo"]:
+        raise ConfigError(run_dir.config_file, "algo", f"{args.algo!r} as --algo says, but the run is {config['algo']!r}")
+    episodes = args.episodes or config["episodes"]
     device = resolve_device(args.device or "auto")
-    trainer = Trainer.from_checkpoint(resolve(run_dir.path), device, algo=args.algo)
+    for folder in (run_dir.path, run_dir.checkpoint_file.parent):
+        remove_stale_temps(folder)  # left by a killed process
+    ckpt = run_dir.checkpoint_file
+    if ckpt.is_file():
+        state = load_checkpoint(ckpt, algo=config["algo"])
+        check_run_fields(state, ckpt)
+        check_matches(config, run_dir.config_file, state, ckpt)
+        rows = read_episode_rows(run_dir, state["progress"]["episode"])
+        trainer = Trainer.from_state(state, ckpt, device)
+    else:  # killed during its first episode: nothing to continue, start it again as configured
+        rows = read_episode_rows(run_dir, 0)
+        if rows:
+            raise ConfigError(ckpt, None, f"the checkpoint of the {len(rows)} episodes in {run_dir.csv_file} (missing)")
+        hyper = apply_overrides(AgentConfig(), _hyper_parameters(config), run_dir.config_file)
+        trainer = Trainer(hyper, config["scenario"], config["seed"], device)
     try:
-        rows = run_dir.read_csv()
-        if len(rows) < trainer.episode:
-            raise ConfigError(run_dir.csv_file, None, f"at least {trainer.episode} episode rows (the checkpoint's "
-                                                      f"count), found {len(rows)}")
         if args.episodes:
-            run_dir.write_config({**run_dir.read_config(), "episodes": episodes})
+            run_dir.write_config({**config, "episodes": episodes})
         run_dir.rewrite_csv(rows[: trainer.episode])  # rows after the checkpoint are replayed
     except BaseException:
         trainer.close()
@@ -161,25 +180,30 @@ def main(argv: list[str] | None = None) -> int:
     try:
         check_rollout_arguments(args)
         trainer, run_dir, episodes = _resumed_run(args) if args.resume else _new_run(args)
-        try:
-            attach_observers(trainer, run_dir, args)
-        except BaseException:
-            trainer.close()
-            raise
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    finished = False
     try:
+        attach_observers(trainer, run_dir, args)
         set_cpu_threads(trainer.config, trainer.agent.device)
         print(f"{trainer.config.algo} on {trainer.env.unwrapped.scenario.name}, seed {trainer.seed}, device "
               f"{trainer.agent.device}, episodes {trainer.episode} -> {episodes}, run dir {run_dir.path}", flush=True)
         max_wall_s = None if args.max_minutes is None else 60.0 * args.max_minutes
         status = train(trainer, run_dir, episodes, progress=not args.no_progress, max_wall_s=max_wall_s)
+        finished = True
+    except ConfigError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
-        print(f"aborted; the last checkpoint is {run_dir.checkpoint_file}", file=sys.stderr)
+        kept = run_dir.checkpoint_file.exists() or args.resume
+        print(f"aborted; the last checkpoint is {run_dir.checkpoint_file}" if kept else
+              f"aborted before the first checkpoint; {run_dir.path} is removed", file=sys.stderr)
         return 130
     finally:
         trainer.close()
+        if not finished and not args.resume and not run_dir.checkpoint_file.exists():
+            shutil.rmtree(run_dir.path, ignore_errors=True)  # a new run that failed before its first checkpoint
     rows = run_dir.read_csv()
     m = training_metrics([r["success_reported"] == "1" for r in rows], trainer.config.dsr_window, trainer.config.csr)
     print(f"{status}: {m.episodes} episodes, {trainer.updates} updates, {trainer.wall_s / 60:.1f} min; "

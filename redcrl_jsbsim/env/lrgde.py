@@ -9,6 +9,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
+from gymnasium.error import ClosedEnvironmentError
 
 from redcrl_jsbsim.env.observation import ObservationScale
 from redcrl_jsbsim.env.reward import EventInputs, PotentialScale, RewardModel, closeness, potential
@@ -18,6 +19,7 @@ from redcrl_jsbsim.env.termination import Termination, first_threat_hit, outcome
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.flight import FlightCore, FlightStatus, InitialConditions, OwnshipState
 from redcrl_jsbsim.scenario import Scenario, check_aircraft_fit, load_scenario
+from redcrl_jsbsim.scenario.schema import MAX_THREATS
 from redcrl_jsbsim.world import LocalFrame, World, draw_layout
 
 DEFAULT_SCENARIO = "lrgde_default"
@@ -147,18 +149,25 @@ class LRGDEEnv(gym.Env[np.ndarray, np.ndarray]):
 
     def _parse_options(self, options: dict[str, Any] | None) -> tuple[int | None, float | None]:
         """Check every option first, then reconfigure: a bad option changes nothing."""
+        if options is not None and not isinstance(options, dict):
+            raise ConfigError(_OPTIONS_SOURCE, None, f"a dict of options (or None), got {type(options).__name__}")
         options = dict(options or {})
         unknown = sorted(set(options) - set(RESET_OPTIONS))
         if unknown:
             raise ConfigError(_OPTIONS_SOURCE, unknown[0], f"one of {', '.join(RESET_OPTIONS)}; unknown option")
         n_threats = options.get("n_threats")
         if n_threats is not None and (isinstance(n_threats, bool) or not isinstance(n_threats, (int, np.integer))
-                                      or not 0 <= n_threats <= 64):
-            raise ConfigError(_OPTIONS_SOURCE, "n_threats", f"an integer 0..64, got {n_threats!r}")
+                                      or not 0 <= n_threats <= MAX_THREATS):
+            raise ConfigError(_OPTIONS_SOURCE, "n_threats", f"an integer 0..{MAX_THREATS}, got {n_threats!r}")
         r_det = options.get("r_det_m")
         if r_det is not None and (isinstance(r_det, bool) or not isinstance(r_det, (int, float, np.floating, np.integer))
                                   or not 0.0 < float(r_det) < math.inf):
             raise ConfigError(_OPTIONS_SOURCE, "r_det_m", f"a positive finite distance in metres, got {r_det!r}")
+        scenario = options.get("scenario")
+        if scenario is not None and not isinstance(scenario, (str, Path, Scenario)):
+            raise ConfigError(_OPTIONS_SOURCE, "scenario", f"a scenario file, name or Scenario, got {scenario!r}")
+        if options.get("aircraft") is not None and not isinstance(options["aircraft"], str):
+            raise ConfigError(_OPTIONS_SOURCE, "aircraft", f"an aircraft name, got {options['aircraft']!r}")
         if options.get("scenario") is not None or options.get("aircraft") is not None:
             scenario = options.get("scenario") or self._scenario
             self._configure(scenario, options.get("aircraft") or self._aircraft_override)
@@ -167,6 +176,9 @@ class LRGDEEnv(gym.Env[np.ndarray, np.ndarray]):
     # -- episode ------------------------------------------------------------------------------
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict]:
+        self._check_open()
+        if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0):
+            raise ConfigError("reset", "seed", f"None or an integer >= 0, got {seed!r}")
         super().reset(seed=seed)
         n_threats, r_det = self._parse_options(options)
         self._r_det = self._scenario.r_det_m if r_det is None else r_det
@@ -191,9 +203,10 @@ class LRGDEEnv(gym.Env[np.ndarray, np.ndarray]):
         return obs, info
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
-        a = float(action[0])
-        if a != a:
-            raise ValueError("action is NaN")
+        a = _action_value(action)
+        self._check_open()
+        if self._world is None:
+            raise RuntimeError("LRGDEEnv.step() before reset()")
         a = -1.0 if a < -1.0 else (1.0 if a > 1.0 else a)
         self._nz_cmd = a * self.nz_max_g
         self._state = state = self._core.step(self._nz_cmd)  # type: ignore[union-attr]
@@ -284,7 +297,24 @@ class LRGDEEnv(gym.Env[np.ndarray, np.ndarray]):
         return self._renderer.frame(sc.zone.size_m, self._core.spec.name,  # type: ignore[union-attr]
                                     f"{sc.name}: t = {self._steps * self._dt:.1f} s, step {self._steps}")
 
+    def _check_open(self) -> None:
+        if self._core is None:
+            raise ClosedEnvironmentError("LRGDEEnv was closed: make a new env to run more episodes")
+
     def close(self) -> None:
         if self._core is not None:
             self._core.close()
             self._core = None
+
+
+def _action_value(action: Any) -> float:
+    """The one n_z value of an action: a real (int or float) array-like of shape (1,), finite; ValueError else."""
+    array = action if isinstance(action, np.ndarray) else np.asarray(action)
+    if array.shape != (1,) or array.dtype.kind not in "fiu":
+        kind = "strings" if array.dtype.kind in "USO" else array.dtype.name
+        raise ValueError(f"action must be a real array of shape (1,) (the action space), got {kind} of shape "
+                         f"{array.shape}: {action!r}"[:200])
+    value = float(array[0])
+    if not math.isfinite(value):
+        raise ValueError(f"action must be finite, got {value}")
+    return value

@@ -10,6 +10,7 @@ import numpy as np
 
 from redcrl_jsbsim import ENV_ID
 from redcrl_jsbsim.errors import ConfigError
+from redcrl_jsbsim.validate import check_output_dir
 from redcrl_jsbsim.export.capture import EpisodeCapture, frame_from_snapshot
 from redcrl_jsbsim.export.events import EventTracker
 from redcrl_jsbsim.export.mavlink_link import MavlinkLink, episode_params
@@ -29,13 +30,7 @@ class EpisodeRecorder:
     of its start (what re-simulation needs)."""
 
     def __init__(self, directory: str | Path, every: int = 1) -> None:
-        self.directory = Path(directory)
-        if self.directory.exists() and not self.directory.is_dir():
-            raise ConfigError(str(self.directory), "--record", "a directory for episode files, not a file")
-        try:
-            self.directory.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:
-            raise ConfigError(str(self.directory), "--record", f"a directory that can be created ({exc})") from None
+        self.directory = check_output_dir(directory, "--record")  # created with the first episode file
         self.every = int(every)
         self.written: list[Path] = []
         self._capture = EpisodeCapture()

@@ -17,6 +17,7 @@ import tempfile
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
+from redcrl_jsbsim.atomic import pid_alive
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.flight.autopilot import INPUT_PROPERTIES
 
@@ -48,9 +49,27 @@ def autopilot_system(engine_count: int) -> ET.Element:
     return system
 
 
+STAGE_PREFIX = "redcrl-jsbsim-models-"
+
+
+def remove_stale_stages(temp_dir: str | Path | None = None) -> list[Path]:
+    """Delete staging folders of processes that died without their atexit clean-up (SIGKILL, a crash).
+
+    A folder is named ``redcrl-jsbsim-models-<pid>-<random>``; those of live processes stay.
+    """
+    removed = []
+    for folder in Path(temp_dir or tempfile.gettempdir()).glob(f"{STAGE_PREFIX}*-*"):
+        pid = folder.name[len(STAGE_PREFIX):].split("-", 1)[0]
+        if pid.isdigit() and folder.is_dir() and not pid_alive(int(pid)):
+            shutil.rmtree(folder, ignore_errors=True)
+            removed.append(folder)
+    return removed
+
+
 def _stage() -> type[_Stage]:
     if _Stage.pid != os.getpid():  # a forked child gets its own folder
-        _Stage.root = Path(tempfile.mkdtemp(prefix="redcrl-jsbsim-models-"))
+        remove_stale_stages()
+        _Stage.root = Path(tempfile.mkdtemp(prefix=f"{STAGE_PREFIX}{os.getpid()}-"))
         atexit.register(shutil.rmtree, _Stage.root, True)
         _Stage.pid, _Stage.models = os.getpid(), {}
     return _Stage

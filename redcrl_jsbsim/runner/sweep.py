@@ -8,6 +8,7 @@ from typing import Any
 import gymnasium as gym
 
 from redcrl_jsbsim.errors import ConfigError
+from redcrl_jsbsim.scenario.schema import MAX_THREATS
 from redcrl_jsbsim.runner.evaluation import EvaluationSummary, Policy, iter_episodes, summarize
 
 
@@ -15,11 +16,13 @@ def parse_range(text: str) -> list[int]:
     """``5..10`` -> [5, 6, ..., 10]; a single number is one count."""
     low, sep, high = text.partition("..")
     try:
-        counts = list(range(int(low), int(high) + 1)) if sep else [int(low)]
+        low_n, high_n = (int(low), int(high)) if sep else (int(low), int(low))
+        counts = list(range(low_n, min(high_n, MAX_THREATS + 1) + 1))
     except ValueError:
         raise ConfigError(None, "--threat-sweep", f"a range such as 5..10, got {text!r}") from None
-    if not counts or counts[0] < 0:
-        raise ConfigError(None, "--threat-sweep", f"a non-empty range of counts >= 0 (low..high), got {text!r}")
+    if not counts or counts[0] < 0 or counts[-1] > MAX_THREATS:
+        raise ConfigError(None, "--threat-sweep", f"a non-empty range of counts 0..{MAX_THREATS} (low..high), "
+                                                  f"got {text!r}")
     return counts
 
 

@@ -43,7 +43,7 @@ class Stoppable(Protocol):
 
 
 class StopOnInterrupt:
-    """First Ctrl-C sets ``target.stop_requested`` (the loop stops at the next step); a second one raises
+    """First Ctrl-C sets ``target.stop_requested`` (the loop stops after this episode); a second one raises
     KeyboardInterrupt."""
 
     def __init__(self, target: Stoppable) -> None:
@@ -61,7 +61,7 @@ class StopOnInterrupt:
         if self.target.stop_requested:
             raise KeyboardInterrupt
         self.target.stop_requested = True
-        tqdm.write("Ctrl-C: stopping after this step and writing a checkpoint (Ctrl-C again to abort)")
+        tqdm.write("Ctrl-C: finishing this episode, then writing a checkpoint (Ctrl-C again to abort)")
 
     def __exit__(self, *exc: Any) -> None:
         if self.previous is not None:

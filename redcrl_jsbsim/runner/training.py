@@ -20,10 +20,12 @@ project goes through: the in-process learner is one of its observers (the record
 (:mod:`redcrl_jsbsim.runner.worker_feed`) replace :meth:`Trainer.run_episode` with whole episodes played
 elsewhere; :meth:`Trainer.finish_episode` books them the same way.
 
-Ctrl-C: the first one ends the current episode at the next step boundary -- its
-last stored transition is marked truncated (the user cut it off), it is not
-counted or logged -- and writes a checkpoint; a resumed run restarts that
-episode. A second Ctrl-C aborts at once (the last periodic checkpoint stays).
+Ctrl-C: the first one lets the current episode finish as it would have (at most
+the scenario's time limit; a few seconds of CPU), logs it and writes a
+checkpoint, so ``--resume`` continues exactly where an uninterrupted run would
+be. A second Ctrl-C aborts at once; the last checkpoint (written after the first
+episode and every ``checkpoint_every`` episodes) stays, and a resume replays the
+episodes after it, bit for bit as after a SIGKILL.
 """
 
 from __future__ import annotations
@@ -47,6 +49,7 @@ from redcrl_jsbsim.agent.td3 import UpdateResult
 from redcrl_jsbsim.atomic import write_atomically
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.runner.rollout import EpisodeObserver, EpisodeResult, EpisodeStart, env_for, run_episode
+from redcrl_jsbsim.runner.resume import check_run_fields
 from redcrl_jsbsim.runner.run_dir import RunDir
 from redcrl_jsbsim.runner.train_log import EpisodeSummary, StopOnInterrupt, log_episode
 
@@ -71,6 +74,8 @@ class Trainer:
         self.config = config
         self.scenario = str(Path(sc.source).resolve()) if sc.source is not None else str(scenario)
         """Absolute path of the scenario file, so a resumed run finds it from any working directory."""
+        self.scenario_sha256 = sc.content_sha256()
+        """What the run trains on; a resume refuses a scenario file whose content changed."""
         self.seed = int(seed)
         obs_dim = self.env.observation_space.shape[0]
         act_dim = self.env.action_space.shape[0]
@@ -99,16 +104,13 @@ class Trainer:
         return self.agent.learner.updates
 
     # -- one episode ------------------------------------------------------------------
-    def run_episode(self) -> EpisodeSummary | None:
-        """Play and learn one episode in this process; None if a stop was requested before it ended."""
+    def run_episode(self) -> EpisodeSummary:
+        """Play and learn one episode in this process, to its end even after a Ctrl-C (see the module doc)."""
         start = time.perf_counter()
         r_det, stage, version = self.curriculum.r_det, self.curriculum.stage, self.updates
         begin = EpisodeStart(self.episode, episode_seed(self.seed, self.episode), {"r_det_m": r_det}, stage)
-        result = run_episode(self.env, self.agent, begin, [self._learning, *self.observers],
-                             stop=lambda: self.stop_requested)
+        result = run_episode(self.env, self.agent, begin, [self._learning, *self.observers])
         self.wall_s += time.perf_counter() - start
-        if result.interrupted:
-            return None
         return self.finish_episode(result, r_det, stage, version)
 
     def finish_episode(self, result: EpisodeResult, r_det: float, stage: int, version: int) -> EpisodeSummary:
@@ -162,7 +164,7 @@ class Trainer:
             "replay": self.replay.state_dict(),
             "replay_rng": self.replay_rng.bit_generator.state,
             "curriculum": self.curriculum.state_dict(),
-            "run": {"scenario": self.scenario, "seed": self.seed},
+            "run": {"scenario": self.scenario, "scenario_sha256": self.scenario_sha256, "seed": self.seed},
             "progress": {"episode": self.episode, "env_steps": self.env_steps, "wall_s": self.wall_s,
                          "worker_starts": self.worker_starts},
             "torch_rng": torch.get_rng_state(),
@@ -193,12 +195,21 @@ class Trainer:
     @classmethod
     def from_checkpoint(cls, path: Path, device: torch.device, algo: str | None = None) -> Trainer:
         """Rebuild a run from its checkpoint: config, scenario and seed as they were."""
-        state = load_checkpoint(path, algo=algo)
+        return cls.from_state(load_checkpoint(path, algo=algo), path, device)
+
+    @classmethod
+    def from_state(cls, state: dict[str, Any], path: Path, device: torch.device) -> Trainer:
+        """:meth:`from_checkpoint` of a checkpoint already read from ``path`` by :func:`load_checkpoint`."""
+        if not isinstance(state["config"], dict):
+            raise ConfigError(path, "config", "a mapping of hyper-parameters")
         config = apply_overrides(AgentConfig(), state["config"], f"{path} (config)")
-        run = state.get("run", {})
-        if "scenario" not in run or "seed" not in run:
-            raise ConfigError(path, "run", "the scenario and seed of the run (incomplete checkpoint)")
+        run = check_run_fields(state, path)
         trainer = cls(config, run["scenario"], run["seed"], device)
+        if trainer.scenario_sha256 != run["scenario_sha256"]:
+            trainer.close()
+            raise ConfigError(run["scenario"], None, f"the scenario this run was trained on (content SHA-256 "
+                              f"{run['scenario_sha256'][:12]}..., now {trainer.scenario_sha256[:12]}...): the file "
+                              "changed since; restore it or start a new run")
         if state["obs_dim"] != trainer.agent.obs_dim:
             raise ConfigError(path, "obs_dim", f"{trainer.agent.obs_dim} (this environment's observation size), "
                                                f"but the checkpoint has {state['obs_dim']}")
@@ -275,8 +286,11 @@ def train(trainer: Trainer, run: RunDir, episodes: int, progress: bool = True, m
                 bar.set_postfix(DSR=f"{summary.dsr_reported:.2f}", stage=f"{summary.stage + 1}/"
                                 f"{trainer.curriculum.n_stages}", stage_DSR=f"{summary.dsr_stage:.2f}",
                                 ret=f"{summary.ret:.1f}", upd_s=f"{ups:.0f}")
-                if trainer.episode % cfg.checkpoint_every == 0:
-                    trainer.save(run.checkpoint_file)
+                if trainer.stop_requested:
+                    status = "interrupted"
+                    break
+                if trainer.episode % cfg.checkpoint_every == 0 or trainer.episode == 1:
+                    trainer.save(run.checkpoint_file)  # also after the first episode: every run can resume
         trainer.save(run.checkpoint_file)
     finally:
         bar.close()

@@ -10,6 +10,8 @@ Units are SI; angles end in ``_deg`` in the file.
 
 from __future__ import annotations
 
+import hashlib
+import json
 from pathlib import Path
 from typing import Annotated, Any, Literal, Union
 
@@ -36,6 +38,8 @@ MAX_DISTANCE_M = 1e6
 """Largest zone side, coordinate, radius or sensor range (1000 km; the default zone is 100 km)."""
 MAX_SPEED_MPS = 1000.0
 """Fastest target or threat."""
+MAX_THREATS = 64
+"""Most threats in a scenario, a reset (``n_threats``) or a threat sweep."""
 MAX_WEIGHT = 1e6
 """Largest magnitude of a reward weight."""
 
@@ -155,7 +159,7 @@ class Threats(Strict):
     ``s ~ along_fraction`` and ``o ~ lateral_offset_m`` (positive = left of the line).
     """
 
-    count: Int = Field(ge=0, le=64)
+    count: Int = Field(ge=0, le=MAX_THREATS)
     along_fraction: FractionRange
     lateral_offset_m: _range(ge=-1e6, le=1e6)
     influence_radius_m: PositiveRange
@@ -258,6 +262,12 @@ class Scenario(Strict):
     def source(self) -> Path | None:
         """The file this scenario was loaded from (None when built in code); errors name it."""
         return self._source
+
+    def content_sha256(self) -> str:
+        """SHA-256 of the resolved scenario (``base:`` files merged, defaults filled): equal for equal content,
+        wherever the file lives; training checkpoints keep it so a resume notices an edited scenario."""
+        text = json.dumps(self.model_dump(mode="json"), sort_keys=True)
+        return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
     @property
     def r_det_m(self) -> float:

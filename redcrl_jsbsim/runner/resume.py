@@ -1,0 +1,97 @@
+"""What ``--resume`` checks before it continues a run: the checkpoint, config.yaml and episodes.csv agree.
+
+A checkpoint carries the algorithm, every hyper-parameter, the seed and the
+content hash of the scenario; the run directory's config.yaml says what the run
+is. A resume refuses any disagreement (a checkpoint copied from another run,
+an edited scenario, a hand-edited config.yaml) and any damaged field, each as a
+:class:`~redcrl_jsbsim.errors.ConfigError` naming the file and the field.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import re
+from pathlib import Path
+from typing import Any
+
+from redcrl_jsbsim.errors import ConfigError
+from redcrl_jsbsim.runner.run_dir import CSV_FIELDS, RunDir
+from redcrl_jsbsim.safe_yaml import read_mapping
+from redcrl_jsbsim.validate import check_seed
+
+_SHA256 = re.compile(r"[0-9a-f]{64}")
+
+
+def check_run_fields(state: dict[str, Any], path: Path) -> dict[str, Any]:
+    """The checkpoint's ``run`` (scenario, its hash, seed) and ``progress`` sections, type-checked."""
+    run = state.get("run")
+    if not isinstance(run, dict):
+        raise ConfigError(path, "run", "the scenario and seed of the run (incomplete checkpoint)")
+    if not isinstance(run.get("scenario"), str) or not run["scenario"]:
+        raise ConfigError(path, "run.scenario", f"the scenario file of the run, got {run.get('scenario')!r}")
+    if not isinstance(run.get("scenario_sha256"), str) or not _SHA256.fullmatch(run["scenario_sha256"]):
+        raise ConfigError(path, "run.scenario_sha256", "the scenario's content hash (a checkpoint without it was "
+                                                       "written by an older version: start a new run)")
+    check_seed(run.get("seed"), path, "run.seed")
+    progress = state.get("progress")
+    if not isinstance(progress, dict):
+        raise ConfigError(path, "progress", "the episode, step and wall-time counters (incomplete checkpoint)")
+    for key in ("episode", "env_steps"):
+        value = progress.get(key)
+        if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+            raise ConfigError(path, f"progress.{key}", f"an integer >= 0, got {value!r}")
+    wall = progress.get("wall_s")
+    if isinstance(wall, bool) or not isinstance(wall, (int, float)) or not 0.0 <= wall < math.inf:
+        raise ConfigError(path, "progress.wall_s", f"a finite number of seconds >= 0, got {wall!r}")
+    return run
+
+
+def read_run_config(run_dir: RunDir) -> dict[str, Any]:
+    """config.yaml of a run directory, with its run keys type-checked."""
+    if not run_dir.config_file.is_file():
+        raise ConfigError(run_dir.path, "--resume", f"a run directory made by train.py (no {run_dir.config_file.name})")
+    config = read_mapping(run_dir.config_file, "config")
+    for key in ("algo", "scenario"):
+        if not isinstance(config.get(key), str):
+            raise ConfigError(run_dir.config_file, key, f"a text value (as train.py wrote it), got {config.get(key)!r}")
+    check_seed(config.get("seed"), run_dir.config_file)
+    episodes = config.get("episodes")
+    if isinstance(episodes, bool) or not isinstance(episodes, int) or not 1 <= episodes <= 10**9:
+        raise ConfigError(run_dir.config_file, "episodes", f"an integer 1..10**9, got {episodes!r}")
+    return config
+
+
+def check_matches(config: dict[str, Any], source: Path, state: dict[str, Any], path: Path) -> None:
+    """The checkpoint ``state`` read from ``path`` belongs to the run whose config.yaml (``source``) is ``config``."""
+    if state["algo"] != config["algo"]:
+        raise ConfigError(path, "algo", f"{config['algo']!r} as in {source}, but the checkpoint is {state['algo']!r}")
+    if state["run"]["seed"] != config["seed"]:
+        raise ConfigError(path, "run.seed", f"{config['seed']} as in {source}, got {state['run']['seed']}")
+    for key, value in state["config"].items():
+        if key not in config or config[key] != value:
+            raise ConfigError(source, key, f"{value!r} as in the checkpoint {path} (config.yaml was changed or the "
+                                           f"checkpoint comes from another run), got {config.get(key)!r}")
+
+
+def read_episode_rows(run_dir: RunDir, episodes_done: int) -> list[dict[str, str]]:
+    """episodes.csv's rows, checked: train.py's header, rows numbered 1, 2, ..., at least ``episodes_done``."""
+    file = run_dir.csv_file
+    try:
+        with open(file, newline="", encoding="utf-8") as f:
+            reader = csv.DictReader(f)
+            header = reader.fieldnames
+            rows = list(reader)
+    except FileNotFoundError:
+        raise ConfigError(file, None, "the episode log of the run (missing)") from None
+    except (OSError, UnicodeDecodeError, csv.Error) as exc:
+        raise ConfigError(file, None, f"a readable episode log ({exc})") from None
+    if header is None or tuple(header) != CSV_FIELDS:
+        raise ConfigError(file, "header", f"the columns {','.join(CSV_FIELDS)}, got {header}")
+    for i, row in enumerate(rows[:episodes_done]):
+        if row.get("episode") != str(i + 1) or None in row or any(v is None for v in row.values()):
+            raise ConfigError(file, f"row {i + 1}", f"episode {i + 1} with {len(CSV_FIELDS)} columns, got {row}")
+    if len(rows) < episodes_done:
+        raise ConfigError(file, None, f"at least {episodes_done} episode rows (the checkpoint's count), "
+                                      f"found {len(rows)}")
+    return rows
