@@ -16,12 +16,12 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from pathlib import Path
 
 from redcrl_jsbsim.cli import add_version
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.export.acmi import TEXT_SUFFIX, ZIP_SUFFIX, write_acmi
 from redcrl_jsbsim.export.recording import Recording, load_recording
+from redcrl_jsbsim.validate import check_output_dir, check_output_file
 
 
 def build_parser(prog: str | None = None) -> argparse.ArgumentParser:
@@ -45,13 +45,11 @@ def build_parser(prog: str | None = None) -> argparse.ArgumentParser:
 def check_arguments(args: argparse.Namespace) -> None:
     """Fail on any bad argument before the first output exists."""
     if args.acmi is not None:
-        name = Path(args.acmi).name.lower()
-        if not (name.endswith(TEXT_SUFFIX) or name.endswith(ZIP_SUFFIX)) or name in (TEXT_SUFFIX, ZIP_SUFFIX):
-            raise ConfigError(args.acmi, "--acmi", f"a file name ending in {TEXT_SUFFIX} or {ZIP_SUFFIX}")
-    if args.csv is not None and Path(args.csv).exists() and not Path(args.csv).is_dir():
-        raise ConfigError(args.csv, "--csv", "a directory for the CSV files, not a file")
-    if args.plot is not None and not args.plot.lower().endswith(".png"):
-        raise ConfigError(args.plot, "--plot", "a file name ending in .png")
+        check_output_file(args.acmi, "--acmi", (TEXT_SUFFIX, ZIP_SUFFIX))
+    if args.csv is not None:
+        check_output_dir(args.csv, "--csv")
+    if args.plot is not None:
+        check_output_file(args.plot, "--plot", (".png",))
     if args.mavlink is None and args.speed != 1.0:
         raise ConfigError("--speed", None, "--mavlink as well (the speed paces a MAVLink replay)")
     if args.mavlink is not None:
@@ -121,6 +119,9 @@ def main(argv: list[str] | None = None, prog: str | None = None) -> int:
     except BrokenPipeError:  # output piped into `head` & co.: stop quietly (Python docs, signal/SIGPIPE)
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 1
+    except OSError as exc:  # a disk that filled up or a folder removed while writing (checked writable up front)
+        print(f"error: {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

@@ -204,7 +204,8 @@ def _scalar(source: str | Path | None, name: str, kind: type, value: Any) -> Any
     elif kind is str:
         if isinstance(value, str):
             return value
-    raise ConfigError(source, name, f"a {kind.__name__}, got {value!r}")
+    what = {bool: "true or false", int: "an integer", float: "a number", str: "a text"}.get(kind, kind.__name__)
+    raise ConfigError(source, name, f"{what}, got {value!r}")
 
 
 def apply_overrides(config: AgentConfig, overrides: dict[str, Any], source: str | Path | None = None) -> AgentConfig:

@@ -46,6 +46,7 @@ import numpy as np
 from redcrl_jsbsim.atomic import write_atomically
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.export.events import EpisodeEvent
+from redcrl_jsbsim.export.header_checks import check_header_types, parse_events
 
 FORMAT_NAME = "redcrl-episode"
 FORMAT_VERSION = 1
@@ -236,7 +237,7 @@ def load_recording(path: str | Path) -> Recording:
         why = f"{exc.__class__.__name__}: {exc}"
         raise ConfigError(path, None, f"not a readable .npz episode recording ({why})") from None
     header = _parse_header(path, contents.pop("header", None))
-    events = [EpisodeEvent.from_json(e) for e in header.pop("events")]
+    events = parse_events(path, header.pop("events"))
     n_steps = header.pop("n_steps")
     columns = header.pop("columns")
     if columns != {name: list(names) for name, names in COLUMNS.items()}:
@@ -252,6 +253,8 @@ def _parse_header(path: Path, raw: np.ndarray | None) -> dict[str, Any]:
         header = json.loads(str(raw))
     except json.JSONDecodeError as exc:
         raise ConfigError(path, "header", f"valid JSON ({exc})") from None
+    if not isinstance(header, dict):
+        raise ConfigError(path, "header", f"a JSON object, got {type(header).__name__}")
     if header.get("format") != FORMAT_NAME:
         raise ConfigError(path, "header.format", f"'{FORMAT_NAME}', got {header.get('format')!r}")
     if header.get("version") != FORMAT_VERSION:
@@ -261,6 +264,10 @@ def _parse_header(path: Path, raw: np.ndarray | None) -> dict[str, Any]:
     missing = expected - header.keys()
     if missing:
         raise ConfigError(path, "header", f"the keys {sorted(missing)} (missing)")
+    unknown = header.keys() - expected
+    if unknown:
+        raise ConfigError(path, "header", f"only the version-{FORMAT_VERSION} keys; unknown {sorted(unknown)}")
+    check_header_types(path, header)
     return header
 
 

@@ -17,7 +17,7 @@ from redcrl_jsbsim.env.make import env_for
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.export.capture import EpisodeCapture
 from redcrl_jsbsim.export.recording import RADII_FIELDS, Recording
-from redcrl_jsbsim.scenario import Scenario
+from redcrl_jsbsim.scenario import validate_scenario
 
 class Deviation(NamedTuple):
     """Largest absolute difference over every recorded column (on the rows both runs have), and where."""
@@ -53,7 +53,7 @@ def resimulate(recording: Recording, source: str = "episode") -> Recording:
     if h.seed is None:
         raise ConfigError(source, "header.seed",
                           "a seed (this episode was reset without one and cannot be re-simulated)")
-    scenario = Scenario.model_validate(h.scenario.resolved)
+    scenario = validate_scenario(h.scenario.resolved, f"{source}: header.scenario.resolved")
     env = env_for(scenario, aircraft=h.aircraft)
     try:
         capture = EpisodeCapture()

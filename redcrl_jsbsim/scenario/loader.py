@@ -31,13 +31,20 @@ def resolve_scenario_path(name_or_path: str | Path) -> Path:
 def load_scenario(name_or_path: str | Path) -> Scenario:
     """Load, merge ``base`` files, validate and check a scenario; remember where it came from."""
     path = resolve_scenario_path(name_or_path)
-    data = _read_merged(path, ())
+    scenario = validate_scenario(_read_merged(path, ()), path)
+    scenario._source = path
+    return scenario
+
+
+def validate_scenario(data: Any, source: str | Path) -> Scenario:
+    """A scenario from already-read data (a file's mapping, a recording's embedded copy), fully checked."""
+    if not isinstance(data, dict):
+        raise ConfigError(source, None, f"a mapping of scenario sections, got {type(data).__name__}")
     try:
         scenario = Scenario.model_validate(data)
     except ValidationError as exc:
-        raise _config_error(path, exc, data) from None
-    check_scenario(scenario, path)
-    scenario._source = path
+        raise _config_error(Path(source), exc, data) from None
+    check_scenario(scenario, source)
     return scenario
 
 
