@@ -84,5 +84,6 @@ def test_evaluate_parser_is_extensible() -> None:
 
 
 def test_evaluate_reports_bad_options_as_errors(capsys: pytest.CaptureFixture[str]) -> None:
-    code = evaluate.main(["--scenario", "lrgde_quick", "--episodes", "1", "--n-threats", "-2", "--no-progress"])
-    assert code == 2 and capsys.readouterr().err.startswith("error: reset options: n_threats:")
+    with pytest.raises(SystemExit) as exit_:  # argparse: before the env is built
+        evaluate.main(["--scenario", "lrgde_quick", "--episodes", "1", "--n-threats", "-2", "--no-progress"])
+    assert exit_.value.code == 2 and "--n-threats: an integer >= 0, got -2" in capsys.readouterr().err

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import os
 import shutil
-import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -177,24 +176,3 @@ def test_the_first_checkpoint_follows_the_first_episode(tmp_path: Path) -> None:
     train_loop(trainer, run, episodes=2, progress=False)
     trainer.close()
     assert seen and all(seen)  # during episode 2 the checkpoint of episode 1 is on disk
-
-
-def test_a_run_aborted_before_its_first_checkpoint_leaves_no_directory(tmp_path: Path,
-                                                                       capsys: pytest.CaptureFixture[str]) -> None:
-    from redcrl_jsbsim.runner import training
-
-    original = training.Trainer._learn
-
-    def interrupt_twice(self: training.Trainer) -> None:  # two real Ctrl-C in episode 1
-        original(self)
-        if self.updates == 5:
-            os.kill(os.getpid(), signal.SIGINT)
-            os.kill(os.getpid(), signal.SIGINT)
-
-    training.Trainer._learn = interrupt_twice
-    try:
-        code, err = call(["--algo", "td3", "--scenario", str(TINY), "--episodes", "3", "--run-dir",
-                          str(tmp_path / "r"), *RUN_FLAGS], capsys)
-    finally:
-        training.Trainer._learn = original
-    assert code == 130 and "removed" in err and not (tmp_path / "r").exists()

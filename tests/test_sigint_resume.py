@@ -67,3 +67,25 @@ def test_sigint_then_resume_equals_an_uninterrupted_run(tmp_path: Path) -> None:
     for key in ("actor", "critics", "actor_target", "critics_target"):
         pa, pb = learner_a[key], learner_b[key]
         assert pa.keys() == pb.keys() and all(torch.equal(pa[k], pb[k]) for k in pa), key
+
+
+def test_two_ctrl_c_before_the_first_checkpoint_leave_no_run_directory(tmp_path: Path) -> None:
+    """A second Ctrl-C aborts at once; with no checkpoint yet there is nothing to resume, so nothing stays."""
+    run = tmp_path / "r"
+    env = {**os.environ, "PYTHONPATH": str(PROJECT_ROOT)}
+    proc = subprocess.Popen([sys.executable, "-m", "redcrl_jsbsim.commands.train", *COMMON, "--scenario",
+                             "lrgde_quick", "--episodes", "3", "--run-dir", str(run)], cwd=PROJECT_ROOT, env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        assert "run dir" in proc.stdout.readline()  # printed just before the first episode (1000 decisions)
+        time.sleep(0.5)
+        proc.send_signal(signal.SIGINT)
+        time.sleep(0.2)
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=300)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == 130 and "Traceback" not in err, err
+    assert "aborted before the first checkpoint" in err and not run.exists()
