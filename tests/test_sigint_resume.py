@@ -78,9 +78,9 @@ def test_two_ctrl_c_before_the_first_checkpoint_leave_no_run_directory(tmp_path:
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         assert "run dir" in proc.stdout.readline()  # printed just before the first episode (1000 decisions)
-        time.sleep(0.5)
+        time.sleep(0.3)  # in train(): early in the first episode, or just before it (the same guarantee)
         proc.send_signal(signal.SIGINT)
-        time.sleep(0.2)
+        time.sleep(0.05)
         proc.send_signal(signal.SIGINT)
         _, err = proc.communicate(timeout=300)
     finally:

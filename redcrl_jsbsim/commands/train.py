@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import shutil
+import signal
 import sys
 from pathlib import Path
 from typing import Any
@@ -183,7 +184,7 @@ def main(argv: list[str] | None = None) -> int:
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    finished = False
+    finished, previous = False, None
     try:
         attach_observers(trainer, run_dir, args)
         set_cpu_threads(trainer.config, trainer.agent.device)
@@ -196,6 +197,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
+        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)  # a further Ctrl-C must not cut the clean-up
         kept = run_dir.checkpoint_file.exists() or args.resume
         print(f"aborted; the last checkpoint is {run_dir.checkpoint_file}" if kept else
               f"aborted before the first checkpoint; {run_dir.path} is removed", file=sys.stderr)
@@ -204,6 +206,8 @@ def main(argv: list[str] | None = None) -> int:
         trainer.close()
         if not finished and not args.resume and not run_dir.checkpoint_file.exists():
             shutil.rmtree(run_dir.path, ignore_errors=True)  # a new run that failed before its first checkpoint
+        if previous is not None:
+            signal.signal(signal.SIGINT, previous)
     rows = run_dir.read_csv()
     m = training_metrics([r["success_reported"] == "1" for r in rows], trainer.config.dsr_window, trainer.config.csr)
     print(f"{status}: {m.episodes} episodes, {trainer.updates} updates, {trainer.wall_s / 60:.1f} min; "
