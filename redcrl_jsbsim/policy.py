@@ -27,6 +27,7 @@ from redcrl_jsbsim.agent.agent import Agent, resolve_device
 from redcrl_jsbsim.agent.checkpoint import POLICY_FORMAT, load_checkpoint, write_checkpoint
 from redcrl_jsbsim.atomic import write_atomically
 from redcrl_jsbsim.errors import ConfigError
+from redcrl_jsbsim.validate import check_output_file
 from redcrl_jsbsim.scenario import load_scenario
 
 
@@ -74,8 +75,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("out", type=Path, help="the policy file to write (e.g. policies/redcrl_lrgde_quick.pt)")
     args = parser.parse_args(argv)
     try:
-        if args.out.is_dir():
-            raise ConfigError(args.out, None, "a file path for the policy, not a directory")
+        check_output_file(args.out, "out")
         card = export_policy(args.checkpoint, args.out)
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)

@@ -3,8 +3,9 @@
 PyYAML's ``safe_load`` never runs code, but it expands aliases: a few hundred
 bytes of nested anchors (a "billion laughs" file) become gigabytes in memory.
 Scenario, aircraft and config files have no use for anchors, so an alias is
-refused with the line it is on; so are files above :data:`MAX_BYTES`, bytes
-that are not UTF-8 and nesting deep enough to exhaust the parser's recursion.
+refused with the line it is on; so are keys given twice, files above
+:data:`MAX_BYTES`, bytes that are not UTF-8 and nesting deep enough to exhaust
+the parser's recursion.
 """
 
 from __future__ import annotations
@@ -29,6 +30,21 @@ class _NoAliasLoader(yaml.SafeLoader):
             event = self.peek_event()
             raise yaml.composer.ComposerError(None, None, "aliases (*name) are not allowed", event.start_mark)
         return super().compose_node(parent, index)
+
+    def construct_mapping(self, node: Any, deep: bool = False) -> Any:
+        """A key given twice is an error (PyYAML would keep the last one without a word)."""
+        seen: set[Any] = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            try:
+                duplicate = key in seen
+                seen.add(key)
+            except TypeError:  # an unhashable key: the base class reports it
+                break
+            if duplicate:
+                raise yaml.constructor.ConstructorError(None, None, f"each key once; {key!r} appears twice",
+                                                        key_node.start_mark)
+        return super().construct_mapping(node, deep=deep)
 
 
 def read_text(path: str | Path, what: str = "file") -> str:

@@ -291,3 +291,32 @@ def test_default_scenarios_resolve_from_any_directory(tmp_path: Path, monkeypatc
 def test_tiny_run_flags() -> None:  # the flags the resume tests reuse stay valid
     assert train.parse_set(set_flags(SMALL)[1::2])["buffer_size"] == SMALL["buffer_size"]
     assert os.path.isfile(TINY)
+
+
+def test_evaluate_runs_with_a_damaged_run_directory(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "config.yaml").write_bytes(RANDOM_BYTES)
+    code, err = call(evaluate.main, ["--runs", str(run), "--out", str(tmp_path / "out"), "--no-progress"], capsys)
+    assert code == 2 and one_error_line(err).startswith(f"error: {run / 'config.yaml'}: a UTF-8 text config file")
+    assert not (tmp_path / "out").exists()
+
+
+def test_policy_export_checks_its_output_first(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from redcrl_jsbsim import policy
+
+    (tmp_path / "file").write_text("x")
+    code, err = call(policy.main, [str(tmp_path / "no_run"), str(tmp_path / "file" / "p.pt")], capsys)
+    assert code == 2 and "file: out: a directory, but this is an existing file" in err
+
+
+def test_an_absurd_detection_range_option(env: LRGDEEnv) -> None:
+    with pytest.raises(ConfigError, match=r"r_det_m: a distance in \(0, 1e\+06\] m"):
+        env.reset(seed=0, options={"r_det_m": 1e12})
+
+
+def test_a_key_given_twice_is_refused(tmp_path: Path) -> None:
+    path = tmp_path / "s.yaml"
+    path.write_text((SCENARIOS_DIR / "lrgde_quick.yaml").read_text() + "name: again\n")
+    with pytest.raises(ConfigError, match=r"each key once; 'name' appears twice at line \d+"):
+        load_scenario(path)

@@ -19,7 +19,7 @@ from redcrl_jsbsim.env.termination import Termination, first_threat_hit, outcome
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.flight import FlightCore, FlightStatus, InitialConditions, OwnshipState
 from redcrl_jsbsim.scenario import Scenario, check_aircraft_fit, load_scenario
-from redcrl_jsbsim.scenario.schema import MAX_THREATS
+from redcrl_jsbsim.scenario.schema import MAX_DISTANCE_M, MAX_THREATS
 from redcrl_jsbsim.world import LocalFrame, World, draw_layout
 
 DEFAULT_SCENARIO = "lrgde_default"
@@ -161,8 +161,8 @@ class LRGDEEnv(gym.Env[np.ndarray, np.ndarray]):
             raise ConfigError(_OPTIONS_SOURCE, "n_threats", f"an integer 0..{MAX_THREATS}, got {n_threats!r}")
         r_det = options.get("r_det_m")
         if r_det is not None and (isinstance(r_det, bool) or not isinstance(r_det, (int, float, np.floating, np.integer))
-                                  or not 0.0 < float(r_det) < math.inf):
-            raise ConfigError(_OPTIONS_SOURCE, "r_det_m", f"a positive finite distance in metres, got {r_det!r}")
+                                  or not 0.0 < float(r_det) <= MAX_DISTANCE_M):
+            raise ConfigError(_OPTIONS_SOURCE, "r_det_m", f"a distance in (0, {MAX_DISTANCE_M:g}] m, got {r_det!r}")
         scenario = options.get("scenario")
         if scenario is not None and not isinstance(scenario, (str, Path, Scenario)):
             raise ConfigError(_OPTIONS_SOURCE, "scenario", f"a scenario file, name or Scenario, got {scenario!r}")

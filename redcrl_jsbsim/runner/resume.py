@@ -17,7 +17,6 @@ from typing import Any
 
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.runner.run_dir import CSV_FIELDS, RunDir
-from redcrl_jsbsim.safe_yaml import read_mapping
 from redcrl_jsbsim.validate import check_seed
 
 _SHA256 = re.compile(r"[0-9a-f]{64}")
@@ -51,7 +50,7 @@ def read_run_config(run_dir: RunDir) -> dict[str, Any]:
     """config.yaml of a run directory, with its run keys type-checked."""
     if not run_dir.config_file.is_file():
         raise ConfigError(run_dir.path, "--resume", f"a run directory made by train.py (no {run_dir.config_file.name})")
-    config = read_mapping(run_dir.config_file, "config")
+    config = run_dir.read_config()
     for key in ("algo", "scenario"):
         if not isinstance(config.get(key), str):
             raise ConfigError(run_dir.config_file, key, f"a text value (as train.py wrote it), got {config.get(key)!r}")

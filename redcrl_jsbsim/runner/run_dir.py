@@ -25,6 +25,7 @@ import yaml
 from redcrl_jsbsim.agent.checkpoint import checkpoint_path
 from redcrl_jsbsim.atomic import write_atomically
 from redcrl_jsbsim.errors import ConfigError
+from redcrl_jsbsim.safe_yaml import read_mapping
 
 CONFIG_FILE = "config.yaml"
 CSV_FILE = "episodes.csv"
@@ -84,15 +85,18 @@ class RunDir:
         write_atomically(self.config_file, lambda f: f.write(text.encode()))
 
     def read_config(self) -> dict[str, Any]:
-        with open(self.config_file, encoding="utf-8") as f:
-            return yaml.safe_load(f)
+        """config.yaml as a mapping (ConfigError naming the file if it is not one)."""
+        return read_mapping(self.config_file, "config")
 
     def read_csv(self) -> list[dict[str, str]]:
         """The episode rows as written (strings); [] when absent."""
         if not self.csv_file.is_file():
             return []
-        with open(self.csv_file, newline="", encoding="utf-8") as f:
-            return list(csv.DictReader(f))
+        try:
+            with open(self.csv_file, newline="", encoding="utf-8") as f:
+                return list(csv.DictReader(f))
+        except (OSError, UnicodeDecodeError, csv.Error) as exc:
+            raise ConfigError(self.csv_file, None, f"a readable episode log ({exc})") from None
 
     def rewrite_csv(self, rows: Sequence[dict[str, Any]]) -> None:
         """Replace the CSV atomically (resume drops rows past the checkpoint)."""
