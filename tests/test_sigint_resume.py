@@ -36,8 +36,11 @@ def interrupt_after(run: Path, rows: int, timeout_s: float = 300.0) -> int:
     try:
         deadline = time.monotonic() + timeout_s
         while proc.poll() is None and time.monotonic() < deadline:
-            if len(RunDir(run).read_csv()) >= rows if (run / "episodes.csv").exists() else False:
-                proc.send_signal(signal.SIGINT)  # lands in episode rows + 1 (or the checkpoint before it)
+            logged = RunDir(run).read_csv()
+            if len(logged) >= rows:
+                # Half an episode later (its length from the log): in the middle of episode rows + 1.
+                time.sleep(0.5 * (float(logged[-1]["wall_s"]) - float(logged[-2]["wall_s"])))
+                proc.send_signal(signal.SIGINT)
                 break
             time.sleep(0.01)
         _, err = proc.communicate(timeout=timeout_s)
