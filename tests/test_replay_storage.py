@@ -249,3 +249,22 @@ def test_n_step_returns_need_a_discount() -> None:
         SequenceReplay(100, 3, 1, n_step=3)
     with pytest.raises(ConfigError, match="n_step"):
         SequenceReplay(100, 3, 1, n_step=0, gamma=0.9)
+
+
+@pytest.mark.parametrize("kind", sorted(REPLAY_KINDS))
+def test_a_whole_episode_add_stores_what_step_by_step_adds_store(kind: str) -> None:
+    make = lambda: REPLAY_KINDS[kind](64, 3, 1, history=4, n_step=3, gamma=0.9)  # noqa: E731
+    steps, whole = make(), make()
+    for episode, (length, end) in enumerate([(5, "terminated"), (7, "truncated"), (3, "terminated")]):
+        add_episode(steps, episode, length, end)
+        whole.add_episode(np.stack([obs_of(episode, t) for t in range(length + 1)]),
+                          np.stack([act_of(episode, t) for t in range(length)]),
+                          np.array([10 * episode + t for t in range(length)], dtype=float),
+                          terminated=end == "terminated", truncated=end == "truncated")
+    a, b = steps.state_dict(), whole.state_dict()
+    assert a.keys() == b.keys() and all(np.array_equal(a[k], b[k]) for k in a)
+    steps.add(obs_of(9, 0), act_of(9, 0), 0.0, obs_of(9, 1), False, False)  # an open episode
+    with pytest.raises(ValueError, match="still open"):
+        steps.add_episode(np.zeros((2, 3)), np.zeros((1, 1)), np.zeros(1), True, False)
+    with pytest.raises(ValueError, match="ended"):
+        whole.add_episode(np.zeros((2, 3)), np.zeros((1, 1)), np.zeros(1), False, False)

@@ -149,6 +149,9 @@ class AgentConfig:
     """Env steps collected before the first update."""
     checkpoint_every: int = 25
     """Episodes between checkpoints (one is also written at the end and on Ctrl-C)."""
+    sync_every: int = 50
+    """With rollout workers (train.py --workers N): learner updates between sending the workers new acting
+    weights (each episode records the version that acted in episodes.csv). Unused in-process."""
     torch_threads: int = 1
     """torch.set_num_threads on CPU: small networks are fastest single-threaded and leave a core to JSBSim."""
 
@@ -229,7 +232,7 @@ INT_RANGES: dict[str, tuple[int, int]] = {
     "history_len": (1, 1000), "lstm_hidden": (1, 4096), "actor_lstm_layers": (1, 16), "critic_lstm_layers": (1, 16),
     "o1_hidden": (1, 4096), "o1_dim": (0, 1000), "policy_delay": (1, 1000), "n_step": (1, 1000),
     "batch_size": (1, 65536), "buffer_size": (1, 10**8), "dsr_window": (1, 10**6), "update_every": (1, 10**6),
-    "updates_per_step": (1, 1000), "checkpoint_every": (1, 10**6), "torch_threads": (1, 256),
+    "updates_per_step": (1, 1000), "checkpoint_every": (1, 10**6), "sync_every": (1, 10**6), "torch_threads": (1, 256),
     "rescore_every": (0, _BIG), "learning_starts": (0, _BIG), "noise_reset_every": (0, _BIG),
 }
 #: Float fields: (low, high, low is exclusive). All must be finite.

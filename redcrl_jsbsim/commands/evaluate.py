@@ -15,7 +15,9 @@ links).
 from __future__ import annotations
 
 import argparse
+import functools
 import sys
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -29,6 +31,8 @@ from redcrl_jsbsim.guidance import RandomPolicy, ScriptedGuidance
 from redcrl_jsbsim.paths import RUNS_DIR
 from redcrl_jsbsim.runner import EpisodeObserver, EpisodeResult, Policy, format_summary, iter_episodes, summarize
 from redcrl_jsbsim.runner.comparison import write_comparison
+from redcrl_jsbsim.runner.evaluation import with_progress
+from redcrl_jsbsim.runner.parallel_eval import iter_parallel_episodes
 from redcrl_jsbsim.runner.rollout import env_for
 from redcrl_jsbsim.runner.sweep import parse_range, sweep_table, threat_sweep
 from redcrl_jsbsim.scenario.schema import MAX_THREATS
@@ -66,6 +70,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help="save every episode to DIR/episode_<i>_seed_<s>.npz (replay: python -m redcrl_jsbsim.replay)")
     parser.add_argument("--mavlink", metavar="ENDPOINT", default=None,
                         help="stream live to a ground station, e.g. udpout:127.0.0.1:14550 (QGroundControl)")
+    parser.add_argument("--workers", type=non_negative_int, default=0, metavar="N",
+                        help="play the episodes on N processes (same seeds, same results, same order as 0, the "
+                             "default: in this process)")
     parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     return add_version(parser)
 
@@ -135,11 +142,31 @@ def compare_runs(args: argparse.Namespace) -> int:
     return 0
 
 
+def episodes(args: argparse.Namespace, env: gym.Env, policy: Policy, observers: Sequence[EpisodeObserver] = ()
+             ) -> Callable[[dict[str, Any], str], Iterator[EpisodeResult]]:
+    """(reset options, label) -> the evaluation's episodes, here or on --workers processes."""
+    progress = not args.no_progress
+    if not args.workers:
+        return lambda options, desc: iter_episodes(env, policy, args.episodes, args.seed, options, observers,
+                                                   progress, desc)
+    make = functools.partial(make_env, args), functools.partial(make_policy, args)
+    return lambda options, desc: with_progress(
+        iter_parallel_episodes(*make, args.episodes, args.seed, options, args.workers), args.episodes, progress, desc)
+
+
+def check_workers(args: argparse.Namespace) -> None:
+    if args.workers and (args.record or args.mavlink):
+        raise ConfigError(None, "--record/--mavlink", "--workers 0: recording and streaming run in this process")
+    if args.workers and args.policy == "random":
+        raise ConfigError(None, "--workers", "0 with --policy random (its stream runs across episodes, so "
+                                             "spreading them would change them)")
+
+
 def sweep(args: argparse.Namespace, env: gym.Env, policy: Policy) -> int:
     """--threat-sweep: SR per number of threats (paper Table 4), printed and written to OUT/threat_sweep.md."""
     counts = parse_range(args.threat_sweep)
     options = {k: v for k, v in reset_options(args).items() if k != "n_threats"}
-    table = sweep_table(threat_sweep(env, policy, counts, args.episodes, args.seed, options, not args.no_progress))
+    table = sweep_table(threat_sweep(episodes(args, env, policy), counts, options))
     print(table)
     if args.out:
         try:
@@ -177,14 +204,14 @@ def main(argv: list[str] | None = None) -> int:
         check_arguments(args)
         if args.runs:
             return compare_runs(args)
+        check_workers(args)
         env = make_env(args)
         policy = make_policy(args, env)
         if args.threat_sweep is not None:
             return sweep(args, env, policy)
         observers = make_observers(args, env)
         print(describe(args, env), flush=True)
-        for result in iter_episodes(env, policy, args.episodes, args.seed, options=reset_options(args),
-                                    observers=observers, progress=not args.no_progress):
+        for result in episodes(args, env, policy, observers)(reset_options(args), "evaluate"):
             results.append(result)
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)

@@ -5,11 +5,15 @@ written or started."""
 from __future__ import annotations
 
 import argparse
+import contextlib
+import functools
+from typing import ContextManager
 
 from redcrl_jsbsim.cli import non_negative_int, positive_int
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.runner.run_dir import RunDir
 from redcrl_jsbsim.runner.training import Trainer
+from redcrl_jsbsim.runner.worker_feed import WorkerFeed
 
 RECORDINGS_DIR = "episodes"
 """Where ``--record-every`` puts the training episodes inside the run directory."""
@@ -21,10 +25,29 @@ def add_rollout_arguments(parser: argparse.ArgumentParser) -> None:
                              "training: python -m redcrl_jsbsim.replay FILE --acmi OUT)")
     parser.add_argument("--mavlink", metavar="ENDPOINT",
                         help="stream training live to a ground station, e.g. udpout:127.0.0.1:14550")
+    parser.add_argument("--workers", type=non_negative_int, default=0, metavar="N",
+                        help="rollout workers playing whole episodes while the learner trains (default: 0 = in "
+                             "this process, bit for bit reproducible); weights go out every sync_every updates")
+    parser.add_argument("--backend", choices=("process", "ray"), default="process",
+                        help="where the workers run: local processes (default) or Ray actors")
+    parser.add_argument("--ray-address", metavar="ADDR",
+                        help="with --backend ray: join this cluster (auto, HOST:PORT, ray://HOST:PORT) instead of "
+                             "starting a local Ray")
 
 
 def check_rollout_arguments(args: argparse.Namespace) -> None:
-    """ConfigError for a bad value, before the run directory exists."""
+    """ConfigError for a bad value, before the run directory exists; joins the Ray cluster of --ray-address."""
+    if args.workers and (args.record_every is not None or args.mavlink is not None):
+        raise ConfigError(None, "--record-every/--mavlink", "--workers 0: with workers the episodes are played in "
+                                                            "other processes")
+    if args.backend == "ray":
+        from redcrl_jsbsim.runner import ray_pool
+
+        if not args.workers:
+            raise ConfigError(None, "--workers", "at least 1 with --backend ray")
+        ray_pool.check_address(args.ray_address)
+    elif args.ray_address is not None:
+        raise ConfigError(None, "--ray-address", "given with --backend ray only")
     if args.mavlink is not None:
         from redcrl_jsbsim.export.mavlink_transport import parse_endpoint
 
@@ -43,3 +66,28 @@ def attach_observers(trainer: Trainer, run_dir: RunDir, args: argparse.Namespace
         from redcrl_jsbsim.export.observers import MavlinkObserver
 
         trainer.observers.append(MavlinkObserver(MavlinkLink(parse_endpoint(args.mavlink))))
+
+
+def backend_session(args: argparse.Namespace) -> ContextManager[object]:
+    """The Ray session of ``--backend ray``, joined (or started) now: an unreachable address is a ConfigError
+    before anything is written; leaving the context shuts down what was started here."""
+    stack = contextlib.ExitStack()
+    if args.backend == "ray":
+        from redcrl_jsbsim.runner import ray_pool
+
+        if ray_pool.connect(args.ray_address):
+            stack.callback(ray_pool.shutdown)
+    return stack
+
+
+def open_feed(trainer: Trainer, args: argparse.Namespace) -> ContextManager[WorkerFeed | None]:
+    """The worker feed of ``--workers N`` (None in-process); closing it ends every worker."""
+    if not args.workers:
+        return contextlib.nullcontext()
+    if args.backend == "ray":
+        from redcrl_jsbsim.runner.ray_pool import RayPool
+
+        return WorkerFeed(trainer, args.workers, functools.partial(RayPool, address=args.ray_address))
+    from redcrl_jsbsim.runner.process_pool import ProcessPool
+
+    return WorkerFeed(trainer, args.workers, ProcessPool)

@@ -29,7 +29,9 @@ from redcrl_jsbsim.agent.config import AgentConfig, apply_overrides
 from redcrl_jsbsim.agent.presets import PRESETS, make_config
 from redcrl_jsbsim.atomic import remove_stale_temps
 from redcrl_jsbsim.cli import add_version, positive_float, positive_int, seed
-from redcrl_jsbsim.commands.rollout_options import add_rollout_arguments, attach_observers, check_rollout_arguments
+from redcrl_jsbsim.commands.rollout_options import (
+    add_rollout_arguments, attach_observers, backend_session, check_rollout_arguments, open_feed,
+)
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.paths import CONFIGS_DIR, RUNS_DIR, named_file
 from redcrl_jsbsim.runner.metrics import training_metrics
@@ -180,6 +182,16 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         check_rollout_arguments(args)
+        session = backend_session(args)
+    except ConfigError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    with session:
+        return _train(args)
+
+
+def _train(args: argparse.Namespace) -> int:
+    try:
         trainer, run_dir, episodes = _resumed_run(args) if args.resume else _new_run(args)
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
@@ -191,7 +203,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{trainer.config.algo} on {trainer.env.unwrapped.scenario.name}, seed {trainer.seed}, device "
               f"{trainer.agent.device}, episodes {trainer.episode} -> {episodes}, run dir {run_dir.path}", flush=True)
         max_wall_s = None if args.max_minutes is None else 60.0 * args.max_minutes
-        status = train(trainer, run_dir, episodes, progress=not args.no_progress, max_wall_s=max_wall_s)
+        with open_feed(trainer, args) as feed:
+            status = train(trainer, run_dir, episodes, progress=not args.no_progress, max_wall_s=max_wall_s,
+                           feed=feed)
         finished = True
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)

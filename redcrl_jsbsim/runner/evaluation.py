@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from collections import Counter
-from typing import Any, Iterator, NamedTuple, Sequence
+from typing import Any, Iterable, Iterator, NamedTuple, Sequence
 
 import gymnasium as gym
 import numpy as np
@@ -42,20 +42,26 @@ def iter_episodes(
 ) -> Iterator[EpisodeResult]:
     """Run ``n_episodes`` (seeds ``seed .. seed + n - 1``) through :func:`run_episode`, yielding each result
     as it ends; ``options`` are every episode's reset options."""
-    successes = 0
-    bar = tqdm(total=n_episodes, desc=desc, unit="ep", disable=not progress, dynamic_ncols=True)
     try:
-        for episode in range(n_episodes):
-            result = run_episode(env, policy, EpisodeStart(episode, seed + episode, dict(options or {})), observers)
-            successes += result.success
-            bar.update(1)
-            bar.set_postfix(SR=f"{successes / (episode + 1):.0%}", last=result.reason, steps=result.steps)
-            yield result
+        played = (run_episode(env, policy, EpisodeStart(i, seed + i, dict(options or {})), observers)
+                  for i in range(n_episodes))
+        yield from with_progress(played, n_episodes, progress, desc)
     finally:
-        bar.close()
         if close_observers:
             for observer in observers:
                 observer.close()
+
+
+def with_progress(results: Iterable[EpisodeResult], n_episodes: int, progress: bool = True,
+                  desc: str = "evaluate") -> Iterator[EpisodeResult]:
+    """Pass results through, showing the running SR on a progress bar."""
+    successes = 0
+    with tqdm(total=n_episodes, desc=desc, unit="ep", disable=not progress, dynamic_ncols=True) as bar:
+        for done, result in enumerate(results, 1):
+            successes += result.success
+            bar.update(1)
+            bar.set_postfix(SR=f"{successes / done:.0%}", last=result.reason, steps=result.steps)
+            yield result
 
 
 def run_episodes(env: gym.Env, policy: Policy, n_episodes: int, seed: int = 0, **kwargs: Any) -> list[EpisodeResult]:

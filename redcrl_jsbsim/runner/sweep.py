@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Iterable, Sequence
 from typing import Any
 
-import gymnasium as gym
-
 from redcrl_jsbsim.errors import ConfigError
+from redcrl_jsbsim.runner.evaluation import EvaluationSummary, summarize
+from redcrl_jsbsim.runner.rollout import EpisodeResult
 from redcrl_jsbsim.scenario.schema import MAX_THREATS
-from redcrl_jsbsim.runner.evaluation import EvaluationSummary, Policy, iter_episodes, summarize
 
 
 def parse_range(text: str) -> list[int]:
@@ -26,15 +25,14 @@ def parse_range(text: str) -> list[int]:
     return counts
 
 
-def threat_sweep(env: gym.Env, policy: Policy, counts: Sequence[int], episodes: int, seed: int,
-                 options: dict[str, Any] | None = None, progress: bool = True) -> dict[int, EvaluationSummary]:
+Play = Callable[[dict[str, Any], str], Iterable[EpisodeResult]]
+"""(reset options, progress label) -> the evaluation's episodes (serial or on worker processes)."""
+
+
+def threat_sweep(play: Play, counts: Sequence[int], options: dict[str, Any] | None = None
+                 ) -> dict[int, EvaluationSummary]:
     """The same seeded episodes for every threat count (only ``n_threats`` changes between rows)."""
-    out = {}
-    for n in counts:
-        results = iter_episodes(env, policy, episodes, seed, options={**(options or {}), "n_threats": n},
-                                progress=progress, desc=f"{n} threats")
-        out[n] = summarize(list(results))
-    return out
+    return {n: summarize(list(play({**(options or {}), "n_threats": n}, f"{n} threats"))) for n in counts}
 
 
 def sweep_table(summaries: dict[int, EvaluationSummary]) -> str:

@@ -123,6 +123,21 @@ class SequenceReplay:
         self._open = not (terminated or truncated)
         self._set_sampleable(slot, True)
 
+    def add_episode(self, obs: np.ndarray, actions: np.ndarray, rewards: np.ndarray, terminated: bool,
+                    truncated: bool) -> None:
+        """Store a whole episode played elsewhere (a rollout worker): ``obs`` (T + 1, obs_dim) with the final
+        next observation, ``actions`` (T, act_dim), ``rewards`` (T,), the last step's flags. Episodes from
+        many sources arrive whole, so none is ever interleaved with another; an open episode is an error."""
+        if self._open:
+            raise ValueError("add_episode(): the last episode added step by step is still open")
+        if not (len(obs) == len(actions) + 1 == len(rewards) + 1 >= 2) or not (terminated or truncated):
+            raise ValueError(f"add_episode(): T + 1 observations for T >= 1 actions and rewards of an ended "
+                             f"episode, got {len(obs)}, {len(actions)}, {len(rewards)}, {terminated=}, {truncated=}")
+        last = len(actions) - 1
+        for t in range(len(actions)):
+            self.add(obs[t], actions[t], float(rewards[t]), obs[t + 1], terminated and t == last,
+                     truncated and t == last)
+
     @staticmethod
     def _vector(value: np.ndarray, dim: int, name: str) -> np.ndarray:
         array = np.asarray(value, dtype=np.float32)

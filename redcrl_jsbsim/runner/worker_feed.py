@@ -1,0 +1,110 @@
+"""Training episodes from rollout workers: the learner keeps learning while the workers play.
+
+:class:`WorkerFeed` is an ``EpisodeFeed`` for :func:`~redcrl_jsbsim.runner.training.train`. Between
+finished episodes it makes TD3 updates from the replay, as many as the in-process loop would have made for
+the steps received (one every ``update_every`` steps after ``learning_starts``), so the replay ratio never
+rises above the in-process one; it waits for episodes only when that budget is spent. Every ``sync_every``
+updates, and whenever the curriculum changes stage, the workers get the new acting weights, the noise
+schedule and R_det (:class:`~redcrl_jsbsim.runner.workers.WorkerState`). Finished episodes are stored
+whole (``replay.add_episode``) and booked in the order they finish, each with the weight version that acted.
+Runs with workers are not bit-for-bit reproducible (the order of arrival depends on timing); ``--workers 0``
+stays so.
+"""
+
+from __future__ import annotations
+
+import time
+from collections import deque
+from collections.abc import Callable
+from typing import Any, Protocol
+
+from tqdm import tqdm
+
+from redcrl_jsbsim.runner.train_log import EpisodeSummary
+from redcrl_jsbsim.runner.training import Trainer
+from redcrl_jsbsim.runner.workers import EpisodeData, WorkerSpec, WorkerState, actor_arrays
+
+IDLE_WAIT_S = 0.05
+"""How long the learner waits for an episode when it has no update left to make."""
+
+
+class WorkerPool(Protocol):
+    """Local processes (runner.process_pool) or Ray actors (runner.ray_pool)."""
+
+    def publish(self, state: WorkerState) -> None: ...
+
+    def poll(self, timeout: float) -> list[EpisodeData]: ...
+
+    def close(self) -> None: ...
+
+
+PoolFactory = Callable[[int, Callable[[int], WorkerSpec], Callable[[str], None]], WorkerPool]
+
+
+class WorkerFeed:
+    """``n`` workers made by ``make_pool(n, make_spec, report)``; close it to end them."""
+
+    def __init__(self, trainer: Trainer, n: int, make_pool: PoolFactory,
+                 report: Callable[[str], None] = tqdm.write) -> None:
+        self.trainer = trainer
+        self._pending: deque[EpisodeData] = deque()
+        self._synced_at = trainer.updates
+        self._stage = trainer.curriculum.stage
+        self.pool = make_pool(n, self._spec, report)
+        try:
+            self.publish()
+        except BaseException:
+            self.pool.close()
+            raise
+
+    def _spec(self, slot: int) -> WorkerSpec:
+        t = self.trainer
+        spec = WorkerSpec(t.config.to_dict(), t.scenario, t.seed, slot, t.worker_starts)
+        t.worker_starts += 1
+        return spec
+
+    def publish(self) -> None:
+        t = self.trainer
+        self._synced_at, self._stage = t.updates, t.curriculum.stage
+        self.pool.publish(WorkerState(t.updates, actor_arrays(t.agent), t.agent.noise.state_dict(),
+                                      t.curriculum.r_det, t.curriculum.stage))
+
+    def update_allowed(self) -> bool:
+        """The in-process loop's budget: one update per ``update_every`` steps after ``learning_starts``."""
+        t, cfg = self.trainer, self.trainer.config
+        if not t.learning_due():
+            return False
+        due = ((t.env_steps - cfg.learning_starts) // cfg.update_every + 1) * cfg.updates_per_step
+        return t.updates < due
+
+    def run_episode(self) -> EpisodeSummary | None:
+        """Learn until a worker's episode is in, then book it; None once a stop is requested."""
+        t = self.trainer
+        start = time.perf_counter()
+        while not self._pending:
+            if t.stop_requested:
+                t.wall_s += time.perf_counter() - start
+                return None
+            learn = self.update_allowed()
+            self._pending.extend(self.pool.poll(0.0 if learn else IDLE_WAIT_S))
+            if learn and not self._pending:
+                t.update()
+                if t.updates - self._synced_at >= t.config.sync_every:
+                    self.publish()
+        data = self._pending.popleft()
+        t.replay.add_episode(data.obs, data.actions, data.rewards, data.terminated, data.truncated)
+        t.env_steps += data.result.steps
+        t.wall_s += time.perf_counter() - start
+        summary = t.finish_episode(data.result, data.r_det, data.stage, data.version)
+        if t.curriculum.stage != self._stage:
+            self.publish()
+        return summary
+
+    def close(self) -> None:
+        self.pool.close()
+
+    def __enter__(self) -> WorkerFeed:
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.close()
