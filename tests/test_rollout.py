@@ -50,7 +50,7 @@ def test_make_env_builds_through_gymnasium_make() -> None:
         env.close()
 
 
-def test_observers_see_options_and_stage_and_a_stop_cuts_the_episode() -> None:
+def test_observers_see_the_options_and_stage_of_each_reset() -> None:
     env = env_for(TINY)
     try:
         watcher = Starts()
@@ -58,10 +58,7 @@ def test_observers_see_options_and_stage_and_a_stop_cuts_the_episode() -> None:
         result = run_episode(env, ScriptedGuidance.for_env(env), start, [watcher])
         assert watcher.starts == [start] and watcher.steps == result.steps and watcher.ends == 1
         assert result.r_det_m == 3000.0 and len(env.unwrapped.snapshot().threats) == 1
-        assert (result.episode, result.seed, result.interrupted) == (4, 21, False)
-        before = watcher.steps
-        cut = run_episode(env, ScriptedGuidance.for_env(env), start, [watcher], stop=lambda: watcher.steps >= before + 5)
-        assert cut.interrupted and cut.steps == 6 and watcher.ends == 1  # asked after step 6; no end when cut
+        assert (result.episode, result.seed) == (4, 21)
     finally:
         env.close()
 

@@ -9,7 +9,7 @@ through the same hook: its in-process learner is an observer.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from typing import Any, NamedTuple, Protocol
 
 import gymnasium as gym
@@ -66,23 +66,16 @@ class EpisodeResult(NamedTuple):
     final_distance_m: float
     r_det_m: float
     act_time_s: float  #: wall time spent in policy.act over the episode
-    interrupted: bool = False
-    """Cut off by ``stop`` before it ended: observers saw its last step as truncated but not its end."""
 
 
-def run_episode(env: gym.Env, policy: Policy, start: EpisodeStart, observers: Sequence[EpisodeObserver] = (),
-                stop: Callable[[], bool] | None = None) -> EpisodeResult:
-    """Play one episode from ``env.reset(seed=start.seed, options=start.options)`` to its end.
-
-    ``stop`` is asked after every step; when it says True the step is handed to the observers as truncated,
-    the episode ends there and the result is marked ``interrupted`` (``on_episode_end`` is not called).
-    """
+def run_episode(env: gym.Env, policy: Policy, start: EpisodeStart,
+                observers: Sequence[EpisodeObserver] = ()) -> EpisodeResult:
+    """Play one episode from ``env.reset(seed=start.seed, options=start.options)`` to its end."""
     obs, info = env.reset(seed=start.seed, options=start.options or None)
     policy.reset()
     for observer in observers:
         observer.on_reset(env, obs, info, start)
     steps, ret, act_time = 0, 0.0, 0.0
-    interrupted = False
     while True:
         t0 = time.perf_counter()
         action = policy.act(obs, info)
@@ -90,16 +83,13 @@ def run_episode(env: gym.Env, policy: Policy, start: EpisodeStart, observers: Se
         obs, reward, terminated, truncated, info = env.step(action)
         steps += 1
         ret += float(reward)
-        interrupted = not (terminated or truncated) and stop is not None and stop()
         for observer in observers:
-            observer.on_step(env, action, obs, reward, terminated, truncated or interrupted, info)
-        if terminated or truncated or interrupted:
+            observer.on_step(env, action, obs, reward, terminated, truncated, info)
+        if terminated or truncated:
             break
-    if not interrupted:
-        for observer in observers:
-            observer.on_episode_end(env, info)
+    for observer in observers:
+        observer.on_episode_end(env, info)
     reason = str(info["reason"])
     dt = env.unwrapped.scenario.timing.decision_period_s
     return EpisodeResult(start.episode, start.seed, reason, reason == "success", int(info["threat_index"]), steps,
-                         steps * dt, ret, float(info["distance_to_target_m"]), float(info["r_det_m"]), act_time,
-                         interrupted)
+                         steps * dt, ret, float(info["distance_to_target_m"]), float(info["r_det_m"]), act_time)

@@ -1,0 +1,174 @@
+"""Run a whole comparison: every algorithm x seed as its own train.py run, then the paper's tables and plots.
+
+    python -m redcrl_jsbsim.sweep --algos redcrl td3 td3_blpn td3_amfer --seeds 0..2 \\
+        --scenario scenarios/lrgde_quick.yaml --max-minutes 15 --out runs/compare
+
+Runs go to OUT/<algo>_seed<S> and run as separate train.py processes, as many at once as ``--parallel``
+(default: the cores this process may use). A finished run (its checkpoint has the episodes, or the minutes)
+is skipped, an interrupted one is resumed (``--resume``), so the same command continues a stopped sweep.
+Each run's output goes to OUT/<algo>_seed<S>.log. At the end OUT gets what ``evaluate.py --runs`` writes
+(comparison.md with Tables 2, 3 and 5, dsr.png). Ctrl-C stops every run with a checkpoint.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from redcrl_jsbsim.agent.agent import resolve_device
+from redcrl_jsbsim.agent.checkpoint import load_checkpoint
+from redcrl_jsbsim.agent.config import apply_overrides
+from redcrl_jsbsim.agent.presets import PRESETS, make_config
+from redcrl_jsbsim.cli import add_version, non_negative_int, positive_float, positive_int
+from redcrl_jsbsim.commands.train import parse_set
+from redcrl_jsbsim.errors import ConfigError
+from redcrl_jsbsim.runner.comparison import write_comparison
+from redcrl_jsbsim.runner.run_dir import RunDir
+from redcrl_jsbsim.scenario import load_scenario
+from redcrl_jsbsim.validate import MAX_SEED
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="python -m redcrl_jsbsim.sweep", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--algos", nargs="+", required=True, choices=list(PRESETS), metavar="ALGO",
+                        help=f"presets to train ({', '.join(PRESETS)})")
+    parser.add_argument("--seeds", default="0", metavar="LOW..HIGH", help="seeds, e.g. 0..2 (default: 0)")
+    parser.add_argument("--scenario", default="lrgde_quick", help="scenario of every run (default: %(default)s)")
+    parser.add_argument("--episodes", type=positive_int, default=300, help="episodes per run (default: 300)")
+    parser.add_argument("--max-minutes", type=positive_float, metavar="M", help="wall-time budget per run")
+    parser.add_argument("--out", type=Path, required=True, help="directory of the runs and the tables")
+    parser.add_argument("--parallel", type=positive_int, default=len(os.sched_getaffinity(0)), metavar="N",
+                        help="runs at once (default: the cores this process may use, %(default)s)")
+    parser.add_argument("--test-episodes", type=non_negative_int, default=0, metavar="N",
+                        help="test each checkpoint on N episodes for Table 3 (default: 0)")
+    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
+                        help="hyper-parameter override for every run (repeatable)")
+    parser.add_argument("--device", choices=("auto", "cpu", "cuda"), default="cpu")
+    return add_version(parser)
+
+
+def run_status(path: Path, episodes: int, max_minutes: float | None) -> str:
+    """"new", "finished" or "interrupted" (a run directory without a checkpoint starts again)."""
+    run = RunDir(path)
+    if not run.checkpoint_file.is_file():
+        return "new"
+    progress = load_checkpoint(path)["progress"]
+    out_of_time = max_minutes is not None and progress["wall_s"] >= 60.0 * max_minutes
+    return "finished" if progress["episode"] >= episodes or out_of_time else "interrupted"
+
+
+def train_command(args: argparse.Namespace, algo: str, seed: int, path: Path, status: str) -> list[str]:
+    budget = ["--episodes", str(args.episodes), "--no-progress", "--device", args.device]
+    if args.max_minutes is not None:
+        budget += ["--max-minutes", str(args.max_minutes)]
+    command = [sys.executable, "-m", "redcrl_jsbsim.commands.train"]
+    if status == "interrupted":
+        return [*command, "--resume", str(path), *budget]
+    sets = [flag for item in args.overrides for flag in ("--set", item)]
+    return [*command, "--algo", algo, "--seed", str(seed), "--scenario", args.scenario, "--run-dir", str(path),
+            *budget, *sets]
+
+
+def child_environment() -> dict[str, str]:
+    """The runs import this very package (a checkout first on PYTHONPATH, as here)."""
+    paths = [str(Path(__file__).resolve().parents[2]), os.environ.get("PYTHONPATH", "")]
+    return {**os.environ, "PYTHONPATH": os.pathsep.join(p for p in paths if p)}
+
+
+def run_all(jobs: list[tuple[str, list[str]]], parallel: int, out: Path) -> list[str]:
+    """Run ``(name, command)`` jobs, ``parallel`` at a time; the names of those that failed."""
+    waiting, running, failed = list(jobs), {}, []
+    environment = child_environment()
+    try:
+        while waiting or running:
+            while waiting and len(running) < parallel:
+                name, command = waiting.pop(0)
+                log = open(out / f"{name}.log", "a", encoding="utf-8")
+                # its own session: a Ctrl-C reaches the sweep only, which passes exactly one on (a second one
+                # would make train.py abort without its checkpoint)
+                running[name] = (subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT,
+                                                  start_new_session=True, env=environment), log)
+                print(f"started {name}", flush=True)
+            for name, (proc, log) in list(running.items()):
+                if proc.poll() is not None:
+                    log.close()
+                    del running[name]
+                    print(f"{name}: {'done' if proc.returncode == 0 else f'exit {proc.returncode}'}", flush=True)
+                    if proc.returncode != 0:
+                        failed.append(name)
+            time.sleep(0.5)
+    finally:  # interrupted: each run writes its checkpoint and ends
+        for proc, _ in running.values():
+            proc.send_signal(signal.SIGINT)
+        for proc, log in running.values():
+            proc.wait()
+            log.close()
+    return failed
+
+
+MAX_SEEDS = 1000
+
+
+def parse_seeds(text: str) -> list[int]:
+    """``0..2`` -> [0, 1, 2]; a single number is one seed."""
+    low, sep, high = text.partition("..")
+    try:
+        first, last = int(low), int(high if sep else low)
+    except ValueError:
+        raise ConfigError(None, "--seeds", f"a range such as 0..2, got {text!r}") from None
+    if not 0 <= first <= last <= MAX_SEED or last - first >= MAX_SEEDS:
+        raise ConfigError(None, "--seeds", f"LOW..HIGH with 0 <= LOW <= HIGH <= {MAX_SEED}, at most {MAX_SEEDS} "
+                                           f"seeds, got {text!r}")
+    return list(range(first, last + 1))
+
+
+def check(args: argparse.Namespace) -> list[int]:
+    """The seeds; ConfigError for a bad scenario, seed range or override, before any run starts."""
+    seeds = parse_seeds(args.seeds)
+    load_scenario(args.scenario)
+    for algo in args.algos:
+        apply_overrides(make_config(algo), parse_set(args.overrides), "--set")
+    return seeds
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        seeds = check(args)
+        args.out.mkdir(parents=True, exist_ok=True)
+        jobs = []
+        for algo in args.algos:
+            for seed in seeds:
+                path = args.out / f"{algo}_seed{seed}"
+                status = run_status(path, args.episodes, args.max_minutes)
+                print(f"{path.name}: {status}{' (skipped)' if status == 'finished' else ''}")
+                if status == "new" and path.exists():
+                    shutil.rmtree(path)  # started, but never reached a checkpoint: nothing to resume
+                if status != "finished":
+                    jobs.append((path.name, train_command(args, algo, seed, path, status)))
+        failed = run_all(jobs, args.parallel, args.out)
+        if failed:
+            print(f"error: {', '.join(failed)}: runs that failed (see their .log files)", file=sys.stderr)
+            return 1
+        runs = [args.out / f"{algo}_seed{seed}" for algo in args.algos for seed in seeds]
+        text, md, png = write_comparison(runs, args.out, args.test_episodes, resolve_device(args.device),
+                                         progress=False)
+    except ConfigError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"interrupted; run the same command again to resume the sweep in {args.out}", file=sys.stderr)
+        return 130
+    print(text)
+    print(f"wrote {md} and {png}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
