@@ -19,6 +19,8 @@ from typing import Any
 from redcrl_jsbsim.runner.workers import EpisodeData, RolloutWorker, WorkerSpec, WorkerState
 
 JOIN_TIMEOUT_S = 5.0
+MAX_FAILED_STARTS = 3
+"""Deaths in a row of one slot without a finished episode before the pool gives up (RuntimeError)."""
 
 
 def _worker_main(spec: WorkerSpec, states: Connection, episodes: Connection) -> None:
@@ -87,6 +89,7 @@ class ProcessPool:
         self._report = report
         self._state: WorkerState | None = None
         self._workers: list[_Process] = []
+        self._failed_starts = [0] * n
         try:
             for slot in range(n):
                 self._workers.append(_Process(self._context, make_spec(slot)))
@@ -113,6 +116,7 @@ class ProcessPool:
             if item in by_conn:
                 try:
                     out.append(item.recv())
+                    self._failed_starts[by_conn[item].spec.slot] = 0
                 except (EOFError, OSError):
                     dead.append(by_conn[item])
             else:
@@ -125,6 +129,10 @@ class ProcessPool:
         code = w.process.exitcode if not w.process.is_alive() else None
         w.end()
         slot = w.spec.slot
+        self._failed_starts[slot] += 1
+        if self._failed_starts[slot] >= MAX_FAILED_STARTS:
+            raise RuntimeError(f"rollout worker {slot} died {MAX_FAILED_STARTS} times in a row before finishing "
+                               f"an episode (last exit code {code})")
         replacement = _Process(self._context, self._make_spec(slot))
         self._workers[self._workers.index(w)] = replacement
         if self._state is not None:
