@@ -88,7 +88,7 @@ def edit_config(run: Path, **changes) -> None:
     ("csv_rows", "episodes.csv: row 1: episode 1"),
     ("ckpt_progress", "latest.pt: progress.episode: an integer >= 0"),
     ("ckpt_seed", "latest.pt: run.seed: an integer seed"),
-    ("ckpt_hash", "latest.pt: run.scenario_sha256"),
+    ("ckpt_hash", "latest.pt: run.scenario_sha256: the scenario's content hash (64 hex digits)"),
     ("ckpt_bytes", "latest.pt: a checkpoint written by train.py"),
     ("wrong_flag", "--algo: invalid choice"),
 ])
@@ -122,7 +122,7 @@ def test_resume_refuses_what_does_not_belong_to_the_run(run_copy: Path, capsys: 
     elif case == "ckpt_seed":
         edit_checkpoint(run, lambda s: s["run"].update(seed=-1))
     elif case == "ckpt_hash":
-        edit_checkpoint(run, lambda s: s["run"].pop("scenario_sha256"))
+        edit_checkpoint(run, lambda s: s["run"].update(scenario_sha256="abc"))
     elif case == "ckpt_bytes":
         RunDir(run).checkpoint_file.write_bytes(os.urandom(2000))
     before = tree_digest(run.parent)
@@ -176,3 +176,11 @@ def test_the_first_checkpoint_follows_the_first_episode(tmp_path: Path) -> None:
     train_loop(trainer, run, episodes=2, progress=False)
     trainer.close()
     assert seen and all(seen)  # during episode 2 the checkpoint of episode 1 is on disk
+
+
+def test_an_older_checkpoint_without_a_scenario_hash_resumes_with_a_warning(run_copy: Path,
+                                                                           capsys: pytest.CaptureFixture[str]) -> None:
+    edit_checkpoint(run_copy, lambda s: s["run"].pop("scenario_sha256"))
+    code, err = call(["--resume", str(run_copy), "--episodes", "2", "--no-progress"], capsys)
+    assert code == 0 and "warning: " in err and "run.scenario_sha256: absent" in err
+    assert len(load_checkpoint(run_copy)["run"]["scenario_sha256"]) == 64  # stamped from now on

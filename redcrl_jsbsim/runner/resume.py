@@ -12,6 +12,7 @@ from __future__ import annotations
 import csv
 import math
 import re
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -29,9 +30,12 @@ def check_run_fields(state: dict[str, Any], path: Path) -> dict[str, Any]:
         raise ConfigError(path, "run", "the scenario and seed of the run (incomplete checkpoint)")
     if not isinstance(run.get("scenario"), str) or not run["scenario"]:
         raise ConfigError(path, "run.scenario", f"the scenario file of the run, got {run.get('scenario')!r}")
-    if not isinstance(run.get("scenario_sha256"), str) or not _SHA256.fullmatch(run["scenario_sha256"]):
-        raise ConfigError(path, "run.scenario_sha256", "the scenario's content hash (a checkpoint without it was "
-                                                       "written by an older version: start a new run)")
+    digest = run.get("scenario_sha256")
+    if digest is None:  # written before checkpoints kept it: say so, the next checkpoint has it
+        print(f"warning: {path}: run.scenario_sha256: absent (an older checkpoint), so the scenario cannot be "
+              f"checked; it is taken as it is now", file=sys.stderr)
+    elif not isinstance(digest, str) or not _SHA256.fullmatch(digest):
+        raise ConfigError(path, "run.scenario_sha256", f"the scenario's content hash (64 hex digits), got {digest!r}")
     check_seed(run.get("seed"), path, "run.seed")
     progress = state.get("progress")
     if not isinstance(progress, dict):

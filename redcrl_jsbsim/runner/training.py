@@ -205,7 +205,7 @@ class Trainer:
         config = apply_overrides(AgentConfig(), state["config"], f"{path} (config)")
         run = check_run_fields(state, path)
         trainer = cls(config, run["scenario"], run["seed"], device)
-        if trainer.scenario_sha256 != run["scenario_sha256"]:
+        if run.get("scenario_sha256") not in (None, trainer.scenario_sha256):
             trainer.close()
             raise ConfigError(run["scenario"], None, f"the scenario this run was trained on (content SHA-256 "
                               f"{run['scenario_sha256'][:12]}..., now {trainer.scenario_sha256[:12]}...): the file "
