@@ -92,3 +92,13 @@ def test_two_ctrl_c_before_the_first_checkpoint_leave_no_run_directory(tmp_path:
             proc.wait()
     assert proc.returncode == 130 and "Traceback" not in err, err
     assert "aborted before the first checkpoint" in err and not run.exists()
+
+
+def test_train_py_finds_its_defaults_from_another_directory(tmp_path: Path) -> None:
+    """Default scenario and run-dir root come from the package, not the working directory."""
+    env = {**os.environ, "PYTHONPATH": str(PROJECT_ROOT)}
+    done = subprocess.run([sys.executable, str(PROJECT_ROOT / "train.py"), "--algo", "td3", "--episodes", "1",
+                           "--run-dir", str(tmp_path / "r"), "--device", "cpu", "--no-progress",
+                           *set_flags(SMALL)], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0 and "Traceback" not in done.stderr, done.stderr
+    assert "td3 on lrgde_quick" in done.stdout and len(RunDir(tmp_path / "r").read_csv()) == 1
