@@ -15,6 +15,8 @@ import torch
 from agent_support import SMALL, TINY, load_script, set_flags
 from redcrl_jsbsim.agent.checkpoint import load_checkpoint
 from redcrl_jsbsim.agent.presets import make_config
+from redcrl_jsbsim.export.recording import load_recording
+from redcrl_jsbsim.export.verify import compare, resimulate
 from redcrl_jsbsim.paths import PROJECT_ROOT
 from redcrl_jsbsim.runner.process_pool import ProcessPool
 from redcrl_jsbsim.runner.run_dir import RunDir
@@ -59,7 +61,7 @@ def test_two_workers_train_a_few_episodes_and_write_a_checkpoint(tmp_path: Path)
     run = tmp_path / "run"
     code = train_py.main(["--algo", "redcrl", "--scenario", str(TINY), "--episodes", "6", "--seed", "1",
                           "--device", "cpu", "--no-progress", "--run-dir", str(run), "--workers", "2",
-                          *set_flags(FAST)])
+                          "--record-every", "2", *set_flags(FAST)])
     assert code == 0
     rows = RunDir(run).read_csv()
     assert [int(r["episode"]) for r in rows] == list(range(1, 7))
@@ -67,6 +69,12 @@ def test_two_workers_train_a_few_episodes_and_write_a_checkpoint(tmp_path: Path)
     state = load_checkpoint(run)
     assert state["progress"]["episode"] == 6 and state["progress"]["worker_starts"] == 2
     assert state["progress"]["env_steps"] == sum(int(r["steps"]) for r in rows)
+    recorded = sorted((run / "episodes").glob("worker*/*.npz"))
+    assert {p.parent.name for p in recorded} <= {"worker000", "worker001"} and recorded
+    for path in recorded:  # every 2nd episode of each worker, each re-simulating exactly from its header
+        recording = load_recording(path)
+        assert (recording.header.episode_index + 1) % 2 == 0 and "r_det_m" in recording.header.options
+        assert compare(recording, resimulate(recording)).exact
     assert children_of(os.getpid()) == set()  # every worker ended with the run
 
 
@@ -124,7 +132,7 @@ def test_ctrl_c_with_workers_checkpoints_ends_every_child_and_resume_continues(t
     (["--ray-address", "127.0.0.1:6379"], "error: --ray-address"),
     (["--workers", "1", "--backend", "ray", "--ray-address", "127.0.0.1:1"], "error: --ray-address"),
     (["--backend", "ray"], "error: --workers"),
-    (["--workers", "1", "--record-every", "2"], "error: --record-every/--mavlink"),
+    (["--workers", "1", "--mavlink", "udpout:127.0.0.1:14550"], "error: --mavlink"),
 ])
 def test_bad_worker_flags_exit_2_and_write_nothing(tmp_path: Path, capsys: pytest.CaptureFixture[str],
                                                   argv: list[str], message: str) -> None:

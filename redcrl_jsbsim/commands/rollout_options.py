@@ -7,10 +7,12 @@ from __future__ import annotations
 import argparse
 import contextlib
 import functools
-from typing import ContextManager
+from pathlib import Path
+from typing import Any, ContextManager
 
 from redcrl_jsbsim.cli import non_negative_int, positive_int
 from redcrl_jsbsim.errors import ConfigError
+from redcrl_jsbsim.runner.rollout import EpisodeObserver
 from redcrl_jsbsim.runner.run_dir import RunDir
 from redcrl_jsbsim.runner.training import Trainer
 from redcrl_jsbsim.runner.worker_feed import WorkerFeed
@@ -22,7 +24,8 @@ RECORDINGS_DIR = "episodes"
 def add_rollout_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--record-every", type=positive_int, metavar="K",
                         help=f"save every K-th training episode to RUN_DIR/{RECORDINGS_DIR}/ (Tacview replay of "
-                             "training: python -m redcrl_jsbsim.replay FILE --acmi OUT)")
+                             "training: python -m redcrl_jsbsim.replay FILE --acmi OUT); with workers every K-th "
+                             f"of each worker, in RUN_DIR/{RECORDINGS_DIR}/worker<N>/")
     parser.add_argument("--mavlink", metavar="ENDPOINT",
                         help="stream training live to a ground station, e.g. udpout:127.0.0.1:14550")
     parser.add_argument("--workers", type=non_negative_int, default=0, metavar="N",
@@ -37,9 +40,8 @@ def add_rollout_arguments(parser: argparse.ArgumentParser) -> None:
 
 def check_rollout_arguments(args: argparse.Namespace) -> None:
     """ConfigError for a bad value, before the run directory exists; joins the Ray cluster of --ray-address."""
-    if args.workers and (args.record_every is not None or args.mavlink is not None):
-        raise ConfigError(None, "--record-every/--mavlink", "--workers 0: with workers the episodes are played in "
-                                                            "other processes")
+    if args.workers and args.mavlink is not None:
+        raise ConfigError(None, "--mavlink", "--workers 0: one live link shows one episode at a time")
     if args.backend == "ray":
         from redcrl_jsbsim.runner import ray_pool
 
@@ -55,8 +57,9 @@ def check_rollout_arguments(args: argparse.Namespace) -> None:
 
 
 def attach_observers(trainer: Trainer, run_dir: RunDir, args: argparse.Namespace) -> None:
-    """The recorder and the MAVLink link of the flags, watching the trainer's episodes (closed with it)."""
-    if args.record_every is not None:
+    """The recorder and the MAVLink link of the flags, watching the trainer's episodes (closed with it); with
+    workers the recorders are theirs (:func:`open_feed`)."""
+    if args.record_every is not None and not args.workers:
         from redcrl_jsbsim.export.observers import EpisodeRecorder
 
         trainer.observers.append(EpisodeRecorder(run_dir.path / RECORDINGS_DIR, every=args.record_every))
@@ -80,14 +83,25 @@ def backend_session(args: argparse.Namespace) -> ContextManager[object]:
     return stack
 
 
-def open_feed(trainer: Trainer, args: argparse.Namespace) -> ContextManager[WorkerFeed | None]:
+def worker_recorders(directory: str, every: int, start: int) -> list[EpisodeObserver]:
+    """The recorder of worker start ``start``: every ``every``-th of its episodes, in its own folder."""
+    from redcrl_jsbsim.export.observers import EpisodeRecorder
+
+    return [EpisodeRecorder(Path(directory) / f"worker{start:03d}", every=every)]
+
+
+def open_feed(trainer: Trainer, run_dir: RunDir, args: argparse.Namespace) -> ContextManager[WorkerFeed | None]:
     """The worker feed of ``--workers N`` (None in-process); closing it ends every worker."""
     if not args.workers:
         return contextlib.nullcontext()
+    observers = None if args.record_every is None else functools.partial(
+        worker_recorders, str(run_dir.path / RECORDINGS_DIR), args.record_every)
     if args.backend == "ray":
         from redcrl_jsbsim.runner.ray_pool import RayPool
 
-        return WorkerFeed(trainer, args.workers, functools.partial(RayPool, address=args.ray_address))
-    from redcrl_jsbsim.runner.process_pool import ProcessPool
+        pool: Any = functools.partial(RayPool, address=args.ray_address)
+    else:
+        from redcrl_jsbsim.runner.process_pool import ProcessPool
 
-    return WorkerFeed(trainer, args.workers, ProcessPool)
+        pool = ProcessPool
+    return WorkerFeed(trainer, args.workers, pool, observers=observers)

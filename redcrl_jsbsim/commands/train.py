@@ -203,7 +203,7 @@ def _train(args: argparse.Namespace) -> int:
         print(f"{trainer.config.algo} on {trainer.env.unwrapped.scenario.name}, seed {trainer.seed}, device "
               f"{trainer.agent.device}, episodes {trainer.episode} -> {episodes}, run dir {run_dir.path}", flush=True)
         max_wall_s = None if args.max_minutes is None else 60.0 * args.max_minutes
-        with open_feed(trainer, args) as feed:
+        with open_feed(trainer, run_dir, args) as feed:
             status = train(trainer, run_dir, episodes, progress=not args.no_progress, max_wall_s=max_wall_s,
                            feed=feed)
         finished = True

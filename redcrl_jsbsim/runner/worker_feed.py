@@ -15,11 +15,12 @@ from __future__ import annotations
 
 import time
 from collections import deque
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any, Protocol
 
 from tqdm import tqdm
 
+from redcrl_jsbsim.runner.rollout import EpisodeObserver
 from redcrl_jsbsim.runner.train_log import EpisodeSummary
 from redcrl_jsbsim.runner.training import Trainer
 from redcrl_jsbsim.runner.workers import EpisodeData, WorkerSpec, WorkerState, actor_arrays
@@ -45,8 +46,10 @@ class WorkerFeed:
     """``n`` workers made by ``make_pool(n, make_spec, report)``; close it to end them."""
 
     def __init__(self, trainer: Trainer, n: int, make_pool: PoolFactory,
-                 report: Callable[[str], None] = tqdm.write) -> None:
+                 report: Callable[[str], None] = tqdm.write,
+                 observers: Callable[[int], Sequence[EpisodeObserver]] | None = None) -> None:
         self.trainer = trainer
+        self._observers = observers
         self._pending: deque[EpisodeData] = deque()
         self._synced_at = trainer.updates
         self._stage = trainer.curriculum.stage
@@ -59,7 +62,7 @@ class WorkerFeed:
 
     def _spec(self, slot: int) -> WorkerSpec:
         t = self.trainer
-        spec = WorkerSpec(t.config.to_dict(), t.scenario, t.seed, slot, t.worker_starts)
+        spec = WorkerSpec(t.config.to_dict(), t.scenario, t.seed, slot, t.worker_starts, self._observers)
         t.worker_starts += 1
         return spec
 

@@ -13,6 +13,7 @@ children of the run's one seed that never meet the in-process streams (spawn key
 from __future__ import annotations
 
 import time
+from collections.abc import Callable, Sequence
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -20,7 +21,7 @@ import torch
 
 from redcrl_jsbsim.agent.agent import Agent
 from redcrl_jsbsim.agent.config import AgentConfig, apply_overrides
-from redcrl_jsbsim.runner.rollout import EpisodeResult, EpisodeStart, env_for, run_episode
+from redcrl_jsbsim.runner.rollout import EpisodeObserver, EpisodeResult, EpisodeStart, env_for, run_episode
 
 WORKER_SPAWN_KEY = 2
 
@@ -40,6 +41,8 @@ class WorkerSpec(NamedTuple):
     """Which of the N workers (a replacement takes its slot)."""
     start: int
     """Worker starts before this one in the run: picks the seeds."""
+    observers: Callable[[int], Sequence[EpisodeObserver]] | None = None
+    """Picklable ``start -> observers`` of the worker's own episodes (``train.py --record-every``)."""
 
 
 class WorkerState(NamedTuple):
@@ -116,6 +119,7 @@ class RolloutWorker:
         self.state: WorkerState | None = None
         self.episodes = 0
         self._collector = _Collector()
+        self._observers = [self._collector, *(spec.observers(spec.start) if spec.observers else ())]
 
     def set_state(self, state: WorkerState) -> None:
         self.agent.learner.actor.load_state_dict({k: torch.from_numpy(v) for k, v in state.actor.items()})
@@ -140,7 +144,7 @@ class RolloutWorker:
             raise RuntimeError("collect() before the learner sent any weights")
         t0 = time.perf_counter()
         start = EpisodeStart(self.episodes, self.episode_seed(self.episodes), {"r_det_m": state.r_det}, state.stage)
-        result = run_episode(self.env, self.agent, start, [self._collector])
+        result = run_episode(self.env, self.agent, start, self._observers)
         self.episodes += 1
         c = self._collector
         return EpisodeData(self.spec.slot, np.asarray(c.obs, dtype=np.float32), np.asarray(c.actions, np.float32),
@@ -149,3 +153,5 @@ class RolloutWorker:
 
     def close(self) -> None:
         self.env.close()
+        for observer in self._observers:
+            observer.close()
