@@ -82,9 +82,6 @@ class _Actor:
     def play(self, state: WorkerState | None) -> EpisodeData:
         return self.worker.play(state)
 
-    def pid(self) -> int:
-        return os.getpid()
-
 
 class RayPool:
     """N Ray actors, one CPU each; same contract as runner.process_pool.ProcessPool."""
@@ -108,9 +105,6 @@ class RayPool:
         except BaseException:
             self.close()
             raise
-
-    def pids(self) -> list[int]:
-        return self._ray.get([a.pid.remote() for a in self._actors])
 
     def publish(self, state: WorkerState) -> None:
         self._state_ref = self._ray.put(state)

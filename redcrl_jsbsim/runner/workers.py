@@ -12,7 +12,6 @@ children of the run's one seed that never meet the in-process streams (spawn key
 
 from __future__ import annotations
 
-import time
 from collections.abc import Callable, Sequence
 from typing import Any, NamedTuple
 
@@ -69,7 +68,6 @@ class EpisodeData(NamedTuple):
     r_det: float
     stage: int
     version: int
-    wall_s: float
 
 
 def actor_arrays(agent: Agent) -> dict[str, np.ndarray]:
@@ -142,14 +140,12 @@ class RolloutWorker:
         state = self.state
         if state is None:
             raise RuntimeError("collect() before the learner sent any weights")
-        t0 = time.perf_counter()
         start = EpisodeStart(self.episodes, self.episode_seed(self.episodes), {"r_det_m": state.r_det}, state.stage)
         result = run_episode(self.env, self.agent, start, self._observers)
         self.episodes += 1
         c = self._collector
         return EpisodeData(self.spec.slot, np.asarray(c.obs, dtype=np.float32), np.asarray(c.actions, np.float32),
-                           np.asarray(c.rewards), *c.flags, result, state.r_det, state.stage, state.version,
-                           time.perf_counter() - t0)
+                           np.asarray(c.rewards), *c.flags, result, state.r_det, state.stage, state.version)
 
     def close(self) -> None:
         self.env.close()
