@@ -31,6 +31,8 @@ autopilot:
   ki_beta: 0.5
   k_alt: 0.2
   vs_max_mps: 5
+  k_speed_protect: 0.5    # below 42 m/s give up height before speed: a downdraft it cannot climb out of (turbulence)
+  speed_protect_margin_mps: 8
   kp_vs: 0.05
   ki_vs: 0.01
   dn_max_g: 0.3

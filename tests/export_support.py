@@ -9,7 +9,7 @@ import numpy as np
 
 from redcrl_jsbsim.export.events import EpisodeEvent
 from redcrl_jsbsim.export.recording import (
-    TARGET_FIELDS, THREAT_FIELDS, UAV_FIELDS, EpisodeHeader, Recording, ScenarioSource,
+    AIR_FIELDS, TARGET_FIELDS, THREAT_FIELDS, UAV_FIELDS, EpisodeHeader, Recording, ScenarioSource,
 )
 from redcrl_jsbsim.world.geodesy import LocalFrame
 
@@ -46,8 +46,17 @@ def synthetic_recording(n_steps: int = 120, dt: float = 0.1, stage_note: str = "
         "threat_alt_m": np.zeros((n_steps, 2)), "threat_speed_mps": np.stack([0.0 * ones, 5.0 * ones], axis=1),
         "threat_heading_rad": np.stack([0.0 * ones, np.pi / 2 * ones], axis=1),
     }
+    air_columns = {
+        "wind_north_mps": 3.0 * ones, "wind_east_mps": -4.0 * ones, "wind_down_mps": 0.0 * ones,
+        "sensed_east_m": east + 20.0, "sensed_north_m": north, "sensed_alt_m": uav_columns["alt_m"],
+        "sensed_heading_rad": yaw, "sensed_tas_mps": 250.0 * ones, "sensed_target_east_m": te,
+        "sensed_target_north_m": tn, "sensed_distance_m": uav_columns["distance_to_target_m"],
+        "sensed_bearing_rad": 0.0 * ones, **{f"sensed_d_{k}_m": 5000.0 * ones for k in ("left", "front", "right")},
+        **{f"sensed_dpsi_{k}_rad": b * ones for k, b in (("left", -1.0), ("front", 0.0), ("right", 1.0))},
+    }
     tables = {
         "uav": np.stack([uav_columns[name] for name in UAV_FIELDS], axis=-1),
+        "air": np.stack([air_columns[name] for name in AIR_FIELDS], axis=-1),
         "target": np.stack([target_columns[name] for name in TARGET_FIELDS], axis=-1),
         "threats": np.stack([threat_columns[name] for name in THREAT_FIELDS], axis=-1),
         "threat_radii": np.array([[5000.0, 2000.0], [3000.0, 1000.0]]),

@@ -18,7 +18,7 @@ from redcrl_jsbsim.env.reward import TERM_NAMES
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.guidance import ScriptedGuidance
 
-INFO_KEYS = {"state", "reason", "threat_index", "distance_to_target_m", "reward_terms", "r_det_m", "sectors",
+INFO_KEYS = {"state", "sensed", "reason", "threat_index", "distance_to_target_m", "reward_terms", "r_det_m", "sectors",
              "nz_cmd_g"}
 
 

@@ -108,7 +108,7 @@ def test_stage_set_by_a_trainer_is_recorded(tmp_path):
 def test_file_is_plain_numpy_with_a_json_header(recorded):
     with np.load(recorded[0], allow_pickle=False) as data:
         header = json.loads(str(data["header"]))
-        assert header["format"] == "redcrl-episode" and header["version"] == 1
+        assert header["format"] == "redcrl-episode" and header["version"] == 2
         assert header["columns"]["uav"][:3] == ["t_s", "lat_deg", "lon_deg"]
         assert data["uav"].shape == (header["n_steps"], len(header["columns"]["uav"]))
     assert sorted(p.name for p in recorded[0].parent.iterdir()) == [p.name for p in recorded[:2]]  # no temp files
@@ -151,7 +151,7 @@ def test_bad_files_are_config_errors_naming_the_file(recorded, tmp_path):
                 np.lib.format.write_array(buf, np.array(json.dumps(header)))
                 data = buf.getvalue()
             dst.writestr(item, data)
-    with pytest.raises(ConfigError, match=r"header.version: 1, got 99"):
+    with pytest.raises(ConfigError, match=r"header.version: one of \(1, 2\), got 99"):
         load_recording(wrong_format)
 
 

@@ -14,10 +14,12 @@ from gymnasium.error import ClosedEnvironmentError
 from redcrl_jsbsim.env.observation import ObservationScale
 from redcrl_jsbsim.env.reward import EventInputs, PotentialScale, RewardModel, closeness, potential
 from redcrl_jsbsim.env.sensing import FRONT, LEFT, RIGHT, Sensor, SensorReading, relative_bearing
-from redcrl_jsbsim.env.snapshot import EntitySnapshot, ThreatSnapshot, WorldSnapshot
+from redcrl_jsbsim.env.sensor_errors import Sensed, SensorErrorModel
+from redcrl_jsbsim.env.snapshot import SnapshotBuilder, WorldSnapshot
 from redcrl_jsbsim.env.termination import Termination, first_threat_hit, outcome_of
+from redcrl_jsbsim.env.weather import draw_atmosphere
 from redcrl_jsbsim.errors import ConfigError
-from redcrl_jsbsim.flight import FlightCore, FlightStatus, InitialConditions, OwnshipState
+from redcrl_jsbsim.flight import STILL_AIR, FlightCore, FlightStatus, InitialConditions, OwnshipState
 from redcrl_jsbsim.scenario import Scenario, check_aircraft_fit, load_scenario
 from redcrl_jsbsim.scenario.schema import MAX_DISTANCE_M, MAX_THREATS
 from redcrl_jsbsim.world import LocalFrame, World, draw_layout
@@ -145,6 +147,8 @@ class LRGDEEnv(gym.Env[np.ndarray, np.ndarray]):
         )
         self._dt = t.decision_period_s
         self.metadata = {**type(self).metadata, "render_fps": 1.0 / t.decision_period_s}
+        self._realistic = not (sc.atmosphere.still and sc.sensor.errors.perfect)
+        self._errors = None if sc.sensor.errors.perfect else SensorErrorModel(sc.sensor.errors, self._sensor, self._dt)
         self._lock_rad = self._sensor.azimuth_rad
 
     def _parse_options(self, options: dict[str, Any] | None) -> tuple[int | None, float | None]:
@@ -182,17 +186,23 @@ class LRGDEEnv(gym.Env[np.ndarray, np.ndarray]):
         super().reset(seed=seed)
         n_threats, r_det = self._parse_options(options)
         self._r_det = self._scenario.r_det_m if r_det is None else r_det
-        layout = draw_layout(self._scenario, self.np_random, n_threats)
+        sc = self._scenario
+        layout = draw_layout(sc, self.np_random, n_threats)
+        # weather and sensor errors draw from generators spawned off np_random: the layout's own
+        # stream (which a random-heading target keeps drawing from) stays what it is in still air
+        air_rng, self._sensor_rng = self.np_random.spawn(2) if self._realistic else (None, None)
+        air = STILL_AIR if air_rng is None else draw_atmosphere(sc.atmosphere, air_rng, sc.timing.time_limit_s)
         uav = layout.uav
         lat, lon = self._frame.to_latlon(uav.e_m, uav.n_m)
         self._state = state = self._core.reset(  # type: ignore[union-attr]
-            InitialConditions(lat, lon, uav.alt_m, uav.tas_mps, math.degrees(uav.heading_rad))
+            InitialConditions(lat, lon, uav.alt_m, uav.tas_mps, math.degrees(uav.heading_rad)), air
         )
-        self._world = layout.world
+        self._world = world = layout.world
+        if self._errors is not None:
+            self._errors.reset(self._sensor_rng, world.target.e, world.target.n)  # type: ignore[arg-type]
         self._threat_bounds = [self.potential_scale.threat_bounds(t.cutoff_radius_m, t.influence_radius_m)
-                               for t in layout.world.threats]
-        self._threat_snapshots: tuple[ThreatSnapshot, ...] | None = None  # snapshot() caches them if none moves
-        self._threats_static = not any(t.motion.moving for t in layout.world.threats)
+                               for t in world.threats]
+        self._snapshots = SnapshotBuilder(self._frame, world)
         self._steps = 0
         self._nz_cmd = 0.0
         obs, phi, events, _, info = self._measure(state)
@@ -210,7 +220,10 @@ class LRGDEEnv(gym.Env[np.ndarray, np.ndarray]):
         a = -1.0 if a < -1.0 else (1.0 if a > 1.0 else a)
         self._nz_cmd = a * self.nz_max_g
         self._state = state = self._core.step(self._nz_cmd)  # type: ignore[union-attr]
-        self._world.advance(self._dt)  # type: ignore[union-attr]
+        world = self._world
+        world.advance(self._dt)  # type: ignore[union-attr]
+        if self._errors is not None:
+            self._errors.advance(world.target.e, world.target.n)  # type: ignore[union-attr]
         self._steps += 1
         obs, phi, events, reason, info = self._measure(state)
         reward, info["reward_terms"] = self._reward.step(phi, events, outcome_of(reason))
@@ -241,9 +254,15 @@ class LRGDEEnv(gym.Env[np.ndarray, np.ndarray]):
         near = [0.0 if i < 0 else closeness(d, bounds[i]) for i, d in zip(reading.index, reading.distance)]
         phi = potential(d_los, dpsi_los, near, self.potential_scale)
         events = EventInputs(abs(dpsi_los) <= self._lock_rad, closure > 0.0, reading.detected_mask, reading.front_mask)
-        obs = self.observation_scale.encode(st.tas_mps, st.alt_m, st.nz_g, d_los, dpsi_los, reading)
+        if self._errors is None:
+            self._sensed = sensed = Sensed(ue, un, st.alt_m, heading, st.tas_mps, tgt.e, tgt.n, d_los, dpsi_los, reading)
+        else:
+            self._sensed = sensed = self._errors.sense(ue, un, st.alt_m, heading, st.tas_mps, threats)
+        obs = self.observation_scale.encode(sensed.tas_mps, sensed.alt_m, st.nz_g, sensed.d_los_m,
+                                            sensed.dpsi_los_rad, sensed.reading)
         info = {
             "state": self._full_state(st, d_los, dpsi_los, reading),
+            "sensed": sensed,
             "reason": reason,
             "threat_index": hit if reason == "threat" else -1,
             "distance_to_target_m": d_los,
@@ -268,25 +287,11 @@ class LRGDEEnv(gym.Env[np.ndarray, np.ndarray]):
     # -- recorders ----------------------------------------------------------------------------
 
     def snapshot(self) -> WorldSnapshot:
-        """Own-ship, command, target and threats now, in ENU and lat/lon (for recorders and links)."""
+        """Own-ship, command, wind, target, threats and what was sensed now (for recorders and links)."""
         if self._state is None or self._world is None:
             raise RuntimeError("snapshot() before reset()")
-        st, frame, world = self._state, self._frame, self._world
-        ue, un = frame.to_enu(st.lat_deg, st.lon_deg)
-        tgt = world.target
-        target = EntitySnapshot(tgt.e, tgt.n, *frame.to_latlon(tgt.e, tgt.n), 0.0, tgt.speed, tgt.heading)
-        threats = self._threat_snapshots
-        if threats is None:
-            threats = tuple(
-                ThreatSnapshot(m.e, m.n, *frame.to_latlon(m.e, m.n), 0.0, m.speed, m.heading,
-                               t.influence_radius_m, t.cutoff_radius_m)
-                for t in world.threats for m in (t.motion,)
-            )
-            if self._threats_static:  # recorders call snapshot() every step: build fixed threats once
-                self._threat_snapshots = threats
-        sectors = self._sectors
-        return WorldSnapshot(self._steps * self._dt, self._steps, st, self._nz_cmd, ue, un, target, threats,
-                             sectors, self._r_det, frame.lat0_deg, frame.lon0_deg)
+        return self._snapshots.build(self._steps * self._dt, self._steps, self._state, self._nz_cmd, self._sectors,
+                                     self._r_det, self._core.wind(), self._sensed)  # type: ignore[union-attr]
 
     def render(self) -> np.ndarray | None:
         """With ``render_mode="rgb_array"``: a (640, 640, 3) uint8 top-down frame of the episode so far

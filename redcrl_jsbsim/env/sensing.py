@@ -14,7 +14,7 @@ zero that would mean "a threat right here"; its index is -1.
 from __future__ import annotations
 
 import math
-from typing import NamedTuple, Sequence
+from typing import Iterable, NamedTuple, Sequence
 
 from redcrl_jsbsim.world import Threat
 
@@ -72,19 +72,30 @@ class Sensor:
 
     def scan(self, e: float, n: float, heading: float, threats: Sequence[Threat]) -> SensorReading:
         """Nearest threat per sector seen from (e, n) flying ``heading`` (ties: lower index)."""
+        return self.pick(self.hits(e, n, heading, threats))
+
+    def hits(self, e: float, n: float, heading: float, threats: Sequence[Threat]) -> list[tuple[int, float, float]]:
+        """(index, distance, relative bearing) of every threat within range, in index order."""
         r = self.range_m
-        best = [EMPTY, EMPTY, EMPTY]
-        dist = [r, r, r]
-        bearing = list(self.centres)
-        detected = front = 0
-        sector_of, atan2, hypot = self.sector_of, math.atan2, math.hypot
+        out = []
+        atan2, hypot = math.atan2, math.hypot
         for i, threat in enumerate(threats):
             m = threat.motion
             de, dn = m.e - e, m.n - n
             d = hypot(de, dn)
-            if d > r:
-                continue
-            b = (atan2(de, dn) - heading + _PI) % _TAU - _PI
+            if d <= r:
+                out.append((i, d, (atan2(de, dn) - heading + _PI) % _TAU - _PI))
+        return out
+
+    def pick(self, hits: Iterable[tuple[int, float, float]]) -> SensorReading:
+        """The reading of these (index, distance, bearing) hits: nearest per sector, none behind."""
+        best = [EMPTY, EMPTY, EMPTY]
+        r = self.range_m
+        dist = [r, r, r]
+        bearing = list(self.centres)
+        detected = front = 0
+        sector_of = self.sector_of
+        for i, d, b in hits:
             k = sector_of(b)
             if k == EMPTY:
                 continue

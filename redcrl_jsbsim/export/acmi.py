@@ -1,8 +1,10 @@
 """Tacview ACMI 2.2 export of a recorded episode, as text (.txt.acmi) or zipped (.zip.acmi).
 
 Objects (ids are hexadecimal, no prefix): the UAV ``100`` as ``Air+FixedWing``
-with ``T=lon|lat|alt|roll|pitch|yaw`` plus TAS, throttle and the commanded /
-achieved n_z as custom properties (visible in Tacview's raw telemetry window);
+with ``T=lon|lat|alt|roll|pitch|yaw`` plus TAS (true airspeed), AOA, throttle,
+the commanded / achieved n_z, the ground speed and the wind at the UAV (speed
+and the direction it blows from, degrees) as properties (visible in Tacview's
+raw telemetry window);
 the target ``200`` as a ``Ground+Vehicle``; threat i as ``30i`` (hex), a
 ``Ground+AntiAircraft`` whose ``Radius`` and ``EngagementRange`` are the
 influence radius and ``EngagementRange2`` the cutoff radius, so Tacview draws
@@ -79,6 +81,9 @@ def acmi_lines(recording: Recording) -> Iterator[str]:
     for key, value in globals_.items():
         yield f"0,{key}={escape_text(value)}"
 
+    wind_speed = np.hypot(a["wind_north_mps"], a["wind_east_mps"])
+    wind_from = (np.degrees(np.arctan2(-a["wind_east_mps"], -a["wind_north_mps"])) % 360.0).round(1) % 360.0
+    ground_speed = np.hypot(a["v_north_mps"], a["v_east_mps"])
     target_yaw = np.degrees(a["target_heading_rad"]) % 360.0
     threat_yaw = np.degrees(a["threat_heading_rad"]) % 360.0
     last_written: dict[int, str] = {}
@@ -89,7 +94,8 @@ def acmi_lines(recording: Recording) -> Iterator[str]:
                            np.degrees(a["roll_rad"][i]), np.degrees(a["pitch_rad"][i]),
                            np.degrees(a["yaw_rad"][i]) % 360.0)
         dynamic = (f"TAS={a['tas_mps'][i]:.2f},AOA={np.degrees(a['alpha_rad'][i]):.2f},Throttle={a['throttle'][i]:.3f},"
-                   f"CommandedNz={a['nz_cmd_g'][i]:.4f},AchievedNz={a['nz_g'][i]:.4f}")
+                   f"CommandedNz={a['nz_cmd_g'][i]:.4f},AchievedNz={a['nz_g'][i]:.4f},"
+                   f"GroundSpeed={ground_speed[i]:.2f},WindSpeed={wind_speed[i]:.2f},WindDirection={wind_from[i]:.1f}")
         static = "" if i else (f",Type=Air+FixedWing,Name={escape_text(h.aircraft.upper())},CallSign=UAV,"
                                "Color=Blue,Coalition=Allies")
         yield f"{object_id(UAV_ID)},T={uav_t},{dynamic}{static}"

@@ -15,12 +15,11 @@ from typing import Any
 
 import numpy as np
 
+from redcrl_jsbsim.env.sensor_errors import Sensed
 from redcrl_jsbsim.env.snapshot import EntitySnapshot, ThreatSnapshot, WorldSnapshot
 from redcrl_jsbsim.export.events import EpisodeEvent, EventTracker
-from redcrl_jsbsim.export.recording import (
-    RADII_FIELDS, TARGET_FIELDS, THREAT_FIELDS, UAV_FIELDS, EpisodeHeader, Frame, Recording, ScenarioSource,
-    frame_at,
-)
+from redcrl_jsbsim.export.columns import AIR_FIELDS, RADII_FIELDS, TARGET_FIELDS, THREAT_FIELDS, UAV_FIELDS, Frame, frame_at
+from redcrl_jsbsim.export.recording import EpisodeHeader, Recording, ScenarioSource
 from redcrl_jsbsim.export.software import software_versions
 from redcrl_jsbsim.flight import OwnshipState
 
@@ -29,16 +28,20 @@ _OWNSHIP_AFTER_TIME = ("lat_deg", "lon_deg", "alt_m", "roll_rad", "pitch_rad", "
 if (OwnshipState._fields[1:] != _OWNSHIP_AFTER_TIME or UAV_FIELDS[1:14] != _OWNSHIP_AFTER_TIME
         or ThreatSnapshot._fields[:7] != EntitySnapshot._fields
         or len(ThreatSnapshot._fields) != len(THREAT_FIELDS) + len(RADII_FIELDS)
-        or tuple(f"target_{n}" for n in ("east_m", "north_m", *EntitySnapshot._fields[2:])) != TARGET_FIELDS):
+        or tuple(f"target_{n}" for n in ("east_m", "north_m", *EntitySnapshot._fields[2:])) != TARGET_FIELDS
+        or Sensed._fields[-1] != "reading" or len(AIR_FIELDS) != 3 + len(Sensed._fields[:-1]) + 6):
     raise ImportError("redcrl_jsbsim.export.capture: the env's snapshot fields no longer match the recording columns")
 
 _U, _T, _THREAT_WIDTH = len(UAV_FIELDS), len(TARGET_FIELDS), len(ThreatSnapshot._fields)
-_HEAD = _U + _T + 3
+_HEAD = _U + _T + 3 + len(AIR_FIELDS)
 
 
 def head_row(s: WorldSnapshot, distance_m: float) -> tuple[float, ...]:
-    """uav (UAV_FIELDS order) | target (TARGET_FIELDS order) | sectors, as one flat tuple."""
-    return (s.t_s, *s.ownship[1:], s.nz_cmd_g, s.uav_e_m, s.uav_n_m, distance_m, *s.target, *s.sectors)
+    """uav (UAV_FIELDS order) | target (TARGET_FIELDS order) | sectors | air (AIR_FIELDS), as one flat tuple."""
+    sensed = s.sensed
+    r = sensed.reading  # type: ignore[union-attr]
+    return (s.t_s, *s.ownship[1:], s.nz_cmd_g, s.uav_e_m, s.uav_n_m, distance_m, *s.target, *s.sectors,
+            *s.wind_ned_mps, *sensed[:-1], *r.distance, *r.bearing)  # type: ignore[index]
 
 
 def threat_row(s: WorldSnapshot) -> tuple[float, ...]:
@@ -55,7 +58,8 @@ def tables_from_rows(head: np.ndarray, threats: np.ndarray, n_threats: int) -> d
         "target": head[:, _U:_U + _T].copy(),
         "threats": np.ascontiguousarray(per_threat[:, :, :len(THREAT_FIELDS)]),
         "threat_radii": np.ascontiguousarray(per_threat[0, :, len(THREAT_FIELDS):]),
-        "sectors": head[:, _U + _T:].astype(np.int16),
+        "sectors": head[:, _U + _T:_U + _T + 3].astype(np.int16),
+        "air": head[:, _U + _T + 3:].copy(),
     }
 
 

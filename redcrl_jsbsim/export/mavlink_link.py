@@ -5,8 +5,10 @@ What a ground station gets (system id 1, component MAV_COMP_ID_AUTOPILOT1):
 - HEARTBEAT (MAV_TYPE_FIXED_WING, MAV_AUTOPILOT_GENERIC, armed, active) and
   SYS_STATUS once per second of simulated time, and at least once per wall
   second (a slow replay must not look like a lost link);
-- GLOBAL_POSITION_INT, ATTITUDE, VFR_HUD and GPS_RAW_INT every decision step
-  (10 Hz of simulated time at the default 0.1 s period);
+- GLOBAL_POSITION_INT, ATTITUDE, VFR_HUD (true airspeed and ground speed, apart:
+  they differ in wind), GPS_RAW_INT and WIND_COV (the wind at the UAV, north /
+  east / down, the velocity of the air) every decision step (10 Hz of simulated
+  time at the default 0.1 s period);
 - the target and every threat as ADSB_VEHICLE traffic once per simulated
   second (ICAO addresses 0x200 and 0x300 + i, the ACMI object ids), so the
   map draws them;
@@ -29,7 +31,7 @@ from collections.abc import Mapping, Sequence
 
 from redcrl_jsbsim.export.events import EpisodeEvent
 from redcrl_jsbsim.export.mavlink_transport import Endpoint, Transport, open_transport, parse_endpoint
-from redcrl_jsbsim.export.recording import Frame
+from redcrl_jsbsim.export.columns import Frame
 
 # The one place that selects MAVLink 2 for pymavlink (mavutil reads it at import);
 # the dialect imported below is MAVLink 2 either way.
@@ -169,6 +171,8 @@ class MavlinkLink:
         mav.send(mav.gps_raw_int_encode(
             ms * 1000, mavlink2.GPS_FIX_TYPE_3D_FIX, lat, lon, alt_mm, 100, 100,
             _int(ground_speed * 100, 0, 65534), _int(course_deg * 100, 0, 35999), 12))
+        mav.send(mav.wind_cov_encode(ms * 1000, f.wind_north_mps, f.wind_east_mps, f.wind_down_mps,
+                                     0.0, 0.0, f.alt_m, 0.0, 0.0))
 
     def _euler_rates(self, f: Frame) -> tuple[float, float, float]:
         """Finite-difference Euler angle rates: the frame carries angles only."""

@@ -1,6 +1,6 @@
 """Episode recordings: the file format (one compact, self-describing file per episode).
 
-File format ``redcrl-episode`` version 1: one ``.npz`` file per episode (a zip
+File format ``redcrl-episode`` version 2: one ``.npz`` file per episode (a zip
 of ``.npy`` arrays, deflate-compressed except ``uav``), readable without this package by
 ``numpy.load(path, allow_pickle=False)``:
 
@@ -21,6 +21,9 @@ of ``.npy`` arrays, deflate-compressed except ``uav``), readable without this pa
   x decision period, east/north in the scenario's local ENU frame.
 - ``threat_radii`` (K, 2): influence and cutoff radius of each threat.
 - ``sectors`` (N, 3) int16: threat index in the (left, front, right) sector, -1 empty.
+- ``air`` (N, len(AIR_FIELDS)): the wind at the UAV and what the agent sensed
+  (see :mod:`redcrl_jsbsim.export.columns`). New in version 2; a version-1 file
+  (still air, perfect sensors) loads with zero wind and NaN sensed values.
 - ``reward`` (N,): the reward of the step that led to each row (row 0: 0).
 - ``actions`` (N - 1, action_dim), in the dtype the policy produced: the exact
   actions to feed ``env.step`` again after ``env.reset(seed, options)``.
@@ -45,71 +48,19 @@ import numpy as np
 
 from redcrl_jsbsim.atomic import write_atomically
 from redcrl_jsbsim.errors import ConfigError
+from redcrl_jsbsim.export.columns import (AIR_FIELDS, COLUMNS, COLUMNS_V1, RADII_FIELDS, TARGET_FIELDS,
+                                          THREAT_FIELDS, UAV_FIELDS, Frame, frame_at)
 from redcrl_jsbsim.export.events import EpisodeEvent
 from redcrl_jsbsim.export.header_checks import check_header_types, parse_events
 
 FORMAT_NAME = "redcrl-episode"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
+READABLE_VERSIONS = (1, 2)  #: version 1 had no ``air`` table (always still air, perfect sensors)
 
-UAV_FIELDS: tuple[str, ...] = (
-    "t_s", "lat_deg", "lon_deg", "alt_m", "roll_rad", "pitch_rad", "yaw_rad", "tas_mps",
-    "v_north_mps", "v_east_mps", "v_down_mps", "nz_g", "alpha_rad", "throttle", "nz_cmd_g",
-    "east_m", "north_m", "distance_to_target_m",
-)
-TARGET_FIELDS: tuple[str, ...] = (
-    "target_east_m", "target_north_m", "target_lat_deg", "target_lon_deg", "target_alt_m",
-    "target_speed_mps", "target_heading_rad",
-)
-THREAT_FIELDS: tuple[str, ...] = (
-    "threat_east_m", "threat_north_m", "threat_lat_deg", "threat_lon_deg", "threat_alt_m",
-    "threat_speed_mps", "threat_heading_rad",
-)
-RADII_FIELDS: tuple[str, ...] = ("threat_radius_m", "threat_cutoff_m")
-COLUMNS: dict[str, tuple[str, ...]] = {
-    "uav": UAV_FIELDS, "target": TARGET_FIELDS, "threats": THREAT_FIELDS, "threat_radii": RADII_FIELDS,
-}
 _STORED_TABLES = frozenset({"uav"})
 _COLUMN_INDEX: dict[str, tuple[str, int]] = {
     name: (table, i) for table, names in COLUMNS.items() for i, name in enumerate(names)
 }
-
-
-class Frame(NamedTuple):
-    """The world at one decision step, as the MAVLink link consumes it (field order = the tables')."""
-
-    t_s: float
-    lat_deg: float
-    lon_deg: float
-    alt_m: float
-    roll_rad: float
-    pitch_rad: float
-    yaw_rad: float
-    tas_mps: float
-    v_north_mps: float
-    v_east_mps: float
-    v_down_mps: float
-    nz_g: float
-    alpha_rad: float
-    throttle: float
-    nz_cmd_g: float
-    east_m: float
-    north_m: float
-    distance_to_target_m: float
-    target_east_m: float
-    target_north_m: float
-    target_lat_deg: float
-    target_lon_deg: float
-    target_alt_m: float
-    target_speed_mps: float
-    target_heading_rad: float
-    threat_east_m: np.ndarray
-    threat_north_m: np.ndarray
-    threat_lat_deg: np.ndarray
-    threat_lon_deg: np.ndarray
-    threat_alt_m: np.ndarray
-    threat_speed_mps: np.ndarray
-    threat_heading_rad: np.ndarray
-    sectors: tuple[int, int, int]
 
 
 @dataclass(frozen=True)
@@ -196,14 +147,6 @@ class Recording:
         return frame_at(self.tables, i)
 
 
-def frame_at(tables: Mapping[str, np.ndarray], i: int) -> Frame:
-    """Row ``i`` of recording tables (threat fields as numpy rows over the threats)."""
-    threats = tables["threats"][i]
-    return Frame(*tables["uav"][i].tolist(), *tables["target"][i].tolist(),
-                 *(threats[:, j] for j in range(threats.shape[1])),
-                 tuple(tables["sectors"][i].tolist()))  # type: ignore[arg-type]
-
-
 def save_recording(recording: Recording, path: str | Path) -> Path:
     """Write ``recording`` to ``path`` (.npz) atomically."""
     header = {"format": FORMAT_NAME, "version": FORMAT_VERSION, **recording.header.to_json(),
@@ -226,7 +169,7 @@ def save_recording(recording: Recording, path: str | Path) -> Path:
 
 
 def load_recording(path: str | Path) -> Recording:
-    """Read a recording; anything that is not a complete version-1 episode file is a ConfigError."""
+    """Read a recording; anything that is not a complete version-1 or -2 episode file is a ConfigError."""
     path = Path(path)
     if not path.is_file():
         raise ConfigError(path, None, "episode recording not found (expected a .npz file written by --record)")
@@ -236,17 +179,22 @@ def load_recording(path: str | Path) -> Recording:
     except Exception as exc:  # numpy raises many kinds for a damaged zip
         why = f"{exc.__class__.__name__}: {exc}"
         raise ConfigError(path, None, f"not a readable .npz episode recording ({why})") from None
-    header = _parse_header(path, contents.pop("header", None))
+    header, version = _parse_header(path, contents.pop("header", None))
     events = parse_events(path, header.pop("events"))
     n_steps = header.pop("n_steps")
     columns = header.pop("columns")
-    if columns != {name: list(names) for name, names in COLUMNS.items()}:
-        raise ConfigError(path, "header.columns", f"the version-{FORMAT_VERSION} columns {COLUMNS}")
+    expected = COLUMNS if version == FORMAT_VERSION else COLUMNS_V1
+    if columns != {name: list(names) for name, names in expected.items()}:
+        raise ConfigError(path, "header.columns", f"the version-{version} columns {expected}")
+    if version == 1 and isinstance(contents.get("uav"), np.ndarray):
+        air = np.full((contents["uav"].shape[0], len(AIR_FIELDS)), np.nan)
+        air[:, :3] = 0.0
+        contents["air"] = air
     _check_tables(path, contents, n_steps)
     return Recording(header=EpisodeHeader.from_json(header), tables=contents, events=events)
 
 
-def _parse_header(path: Path, raw: np.ndarray | None) -> dict[str, Any]:
+def _parse_header(path: Path, raw: np.ndarray | None) -> tuple[dict[str, Any], int]:
     if raw is None or raw.shape != () or raw.dtype.kind != "U":
         raise ConfigError(path, "header", "a JSON header array (file not written by redcrl_jsbsim --record)")
     try:
@@ -257,8 +205,9 @@ def _parse_header(path: Path, raw: np.ndarray | None) -> dict[str, Any]:
         raise ConfigError(path, "header", f"a JSON object, got {type(header).__name__}")
     if header.get("format") != FORMAT_NAME:
         raise ConfigError(path, "header.format", f"'{FORMAT_NAME}', got {header.get('format')!r}")
-    if header.get("version") != FORMAT_VERSION:
-        raise ConfigError(path, "header.version", f"{FORMAT_VERSION}, got {header.get('version')!r}")
+    version = header.get("version")
+    if type(version) is not int or version not in READABLE_VERSIONS:
+        raise ConfigError(path, "header.version", f"one of {READABLE_VERSIONS}, got {version!r}")
     del header["format"], header["version"]
     expected = {f.name for f in EpisodeHeader.__dataclass_fields__.values()} | {"events", "n_steps", "columns"}
     missing = expected - header.keys()
@@ -266,9 +215,9 @@ def _parse_header(path: Path, raw: np.ndarray | None) -> dict[str, Any]:
         raise ConfigError(path, "header", f"the keys {sorted(missing)} (missing)")
     unknown = header.keys() - expected
     if unknown:
-        raise ConfigError(path, "header", f"only the version-{FORMAT_VERSION} keys; unknown {sorted(unknown)}")
+        raise ConfigError(path, "header", f"only the version-{version} keys; unknown {sorted(unknown)}")
     check_header_types(path, header)
-    return header
+    return header, version
 
 
 def _check_tables(path: Path, tables: Mapping[str, np.ndarray], n_steps: int) -> None:
@@ -279,7 +228,7 @@ def _check_tables(path: Path, tables: Mapping[str, np.ndarray], n_steps: int) ->
     k = radii.shape[0]
     shapes = {"uav": (n_steps, len(UAV_FIELDS)), "target": (n_steps, len(TARGET_FIELDS)),
               "threats": (n_steps, k, len(THREAT_FIELDS)), "threat_radii": (k, len(RADII_FIELDS)),
-              "sectors": (n_steps, 3), "reward": (n_steps,)}
+              "sectors": (n_steps, 3), "reward": (n_steps,), "air": (n_steps, len(AIR_FIELDS))}
     for name, shape in shapes.items():
         if name not in tables:
             raise ConfigError(path, name, "a per-episode array (missing)")

@@ -89,6 +89,9 @@ class AutopilotGains(_Strict):
     rudder_cmd_max: Real = Field(1.0, gt=0, description="bound of the rudder command (beyond 1 only for FBW inputs)")
     k_alt: Real = Field(gt=0, description="vertical-speed command per metre of altitude error, 1/s")
     vs_max_mps: Real = Field(gt=0, description="bound of the vertical-speed command")
+    k_speed_protect: Real = Field(0.0, ge=0, description="vertical-speed command cut (m/s) per m/s of airspeed "
+                                  "below the target minus speed_protect_margin_mps: gives up height, not speed")
+    speed_protect_margin_mps: Real = Field(5.0, gt=0, description="airspeed deficit before the speed protection acts")
     kp_vs: Real = Field(description="vertical load-factor correction per m/s of vertical-speed error, g*s/m")
     ki_vs: Real = Field(description="vertical load-factor correction per metre, g/m")
     dn_max_g: Real = Field(gt=0, description="bound of the altitude-hold vertical load-factor correction")

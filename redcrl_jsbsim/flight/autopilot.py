@@ -42,6 +42,8 @@ _GAINS: dict[str, Callable[[AircraftSpec], float]] = {
     "nzap/gain/rudder-cmd-max": lambda s: s.autopilot.rudder_cmd_max,
     "nzap/gain/k-alt": lambda s: s.autopilot.k_alt,
     "nzap/gain/vs-max-mps": lambda s: s.autopilot.vs_max_mps,
+    "nzap/gain/k-speed-protect": lambda s: s.autopilot.k_speed_protect,
+    "nzap/gain/speed-protect-margin-mps": lambda s: s.autopilot.speed_protect_margin_mps,
     "nzap/gain/kp-vs": lambda s: s.autopilot.kp_vs,
     "nzap/gain/ki-vs": lambda s: s.autopilot.ki_vs,
     "nzap/gain/dn-max-g": lambda s: s.autopilot.dn_max_g,

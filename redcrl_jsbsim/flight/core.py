@@ -7,6 +7,7 @@ import math
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.flight import autopilot
 from redcrl_jsbsim.flight.aircraft import AircraftSpec, load_aircraft
+from redcrl_jsbsim.flight.atmosphere import STILL_AIR, Atmosphere, AtmosphereRun, WindReader
 from redcrl_jsbsim.flight.session import InitialConditions, JSBSimSession
 from redcrl_jsbsim.flight.state import OwnshipState, StateReader
 from redcrl_jsbsim.flight.status import FlightStatus, classify
@@ -34,6 +35,12 @@ class FlightCore:
     clipped to the g limits -> elevator PI (anti-windup); true airspeed ->
     throttle PI around the trim throttle.
 
+    Moving air (:class:`~redcrl_jsbsim.flight.atmosphere.Atmosphere`, per reset): the
+    autopilot holds true airspeed (JSBSim's ``vt``, relative to the air mass) and
+    altitude; the turn follows the specific force, so it turns the air-relative
+    velocity and the ground track drifts with the wind. ``wind()`` reads the wind
+    the aircraft is in (steady + gust + turbulence).
+
     A non-finite state sets ``status`` to DIVERGED (the core then stops stepping);
     leaving the envelope sets OUT_OF_ENVELOPE. Neither raises.
     """
@@ -56,14 +63,19 @@ class FlightCore:
         self._nz_max = self.spec.limits.nz_max_g
         self.state: OwnshipState | None = None
         self.status = FlightStatus.OK
+        self.atmosphere = STILL_AIR  #: the air of the last reset
 
-    def reset(self, ic: InitialConditions | None = None) -> OwnshipState:
-        """Trimmed level flight at ``ic`` (default: the aircraft's initial conditions); ConfigError if it cannot."""
+    def reset(self, ic: InitialConditions | None = None, air: Atmosphere = STILL_AIR) -> OwnshipState:
+        """Trimmed level flight at ``ic`` (default: the aircraft's initial conditions) in the air ``air``;
+        ConfigError if it cannot."""
         self.state = None
         ic = ic or InitialConditions(**self.spec.initial.model_dump())
-        self._session.reset(ic)
+        self._session.reset(ic, air)
         fdm = self._session.fdm  # a new instance: bind the cached accessors to it
         self._reader = StateReader(fdm)
+        self._wind = WindReader(fdm)
+        self._air = AtmosphereRun(air)
+        self.atmosphere = air
         self._set_nz = fdm.get_property_manager().get_node(autopilot.NZ_CMD).set_double_value
         self._run = fdm.run
         self.state = self._reader.read()
@@ -80,12 +92,17 @@ class FlightCore:
         if not math.isfinite(nz):
             raise ValueError(f"nz_cmd_g must be finite, got {nz_cmd_g!r}")
         self._set_nz(min(max(nz, -self._nz_max), self._nz_max))
+        self._air.due(self._session.fdm, self.state.t_s)
         run = self._run
         for _ in self._substeps:
             run()
         self.state = state = self._reader.read()
         self.status = classify(state, self.spec.envelope)
         return state
+
+    def wind(self) -> tuple[float, float, float]:
+        """Wind at the aircraft now, (north, east, down) m/s: steady + gust + turbulence."""
+        return self._wind.read()
 
     def set_targets(self, alt_m: float | None = None, tas_mps: float | None = None) -> None:
         """Change the altitude and/or airspeed the autopilot holds (until the next reset)."""
@@ -98,7 +115,7 @@ class FlightCore:
     def close(self) -> None:
         """Release the JSBSim instance."""
         self._session = None  # type: ignore[assignment]
-        self._reader = None  # type: ignore[assignment]
+        self._reader = self._wind = None  # type: ignore[assignment]
         self._run = self._set_nz = None  # type: ignore[assignment]
         self.state = None
 

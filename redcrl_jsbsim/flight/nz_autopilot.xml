@@ -78,8 +78,34 @@
         <max>nzap/gain/vs-max-mps</max>
       </clipto>
     </fcs_function>
+    <!-- speed protection: below (target - margin) airspeed the vertical-speed command gives way, so a
+         downdraft the engine cannot climb out of costs height instead of a stall (gain 0: off) -->
+    <fcs_function name="nzap/vs-cmd-protected-mps">
+      <function>
+        <difference>
+          <property>nzap/vs-cmd-mps</property>
+          <product>
+            <property>nzap/gain/k-speed-protect</property>
+            <max>
+              <value>0.0</value>
+              <difference>
+                <difference>
+                  <property>nzap/tas-target-mps</property>
+                  <property>nzap/gain/speed-protect-margin-mps</property>
+                </difference>
+                <property>nzap/tas-mps</property>
+              </difference>
+            </max>
+          </product>
+        </difference>
+      </function>
+      <clipto>
+        <min>-nzap/gain/vs-max-mps</min>
+        <max>nzap/gain/vs-max-mps</max>
+      </clipto>
+    </fcs_function>
     <summer name="nzap/vs-error-mps">
-      <input>nzap/vs-cmd-mps</input>
+      <input>nzap/vs-cmd-protected-mps</input>
       <input>-nzap/vs-mps</input>
     </summer>
     <fcs_function name="nzap/dv-abs">

@@ -18,6 +18,7 @@ import jsbsim
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.flight import autopilot
 from redcrl_jsbsim.flight.aircraft import JSBSIM_ROOT, AircraftSpec, model_dir
+from redcrl_jsbsim.flight.atmosphere import STILL_AIR, Atmosphere, set_initial_air, start_turbulence
 from redcrl_jsbsim.flight.jsbsim_log import quiet_jsbsim, recent_messages
 from redcrl_jsbsim.flight.model_staging import staged_aircraft_path
 from redcrl_jsbsim.flight.state import FT
@@ -90,9 +91,9 @@ class JSBSimSession:
             raise ConfigError(self.spec.source or self.spec.name, "initial conditions",
                               f"aircraft {self.spec.name!r} cannot start there: " + "; ".join(bad))
 
-    def reset(self, ic: InitialConditions) -> None:
-        """A fresh instance at ``ic``, engines running, gear up, trimmed; the autopilot engaged to hold
-        the altitude and speed of ``ic``."""
+    def reset(self, ic: InitialConditions, air: Atmosphere = STILL_AIR) -> None:
+        """A fresh instance at ``ic`` in the air ``air``, engines running, gear up, trimmed; the autopilot
+        engaged to hold the altitude and true airspeed of ``ic``."""
         self.check_envelope(ic)
         if not self._fresh:
             self.fdm = self._load()
@@ -104,6 +105,7 @@ class JSBSimSession:
             fdm["gear/gear-cmd-norm"] = 0.0
             fdm["gear/gear-pos-norm"] = 0.0
         self._set_ic(ic)
+        set_initial_air(fdm, air, ic.tas_mps, ic.heading_deg)
         fdm.run_ic()
         fdm["propulsion/set-running"] = -1
         try:
@@ -115,6 +117,7 @@ class JSBSimSession:
                 f"aircraft {self.spec.name!r} does not trim at alt_m = {ic.alt_m:g}, tas_mps = {ic.tas_mps:g} "
                 f"(envelope: alt {env.alt_min_m:g}..{env.alt_max_m:g} m, tas {env.tas_min_mps:g}.."
                 f"{env.tas_max_mps:g} m/s; JSBSim: {exc})") from None
+        start_turbulence(fdm, air)
         fdm[autopilot.THROTTLE_TRIM] = fdm["fcs/throttle-cmd-norm[0]"]
         self.set_targets(ic.alt_m, ic.tas_mps)
         fdm[autopilot.NZ_CMD] = 0.0

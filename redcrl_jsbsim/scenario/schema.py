@@ -2,7 +2,8 @@
 
 Every model forbids unknown keys so a typo is an error, not a silently ignored
 setting. Ranges (``[lo, hi]``) are drawn uniformly at every reset; a single
-number means a fixed value. Cross-field and geometric consistency (launch area
+number means a fixed value (field types: :mod:`.fields`; the ``atmosphere``
+and ``sensor.errors`` sections: :mod:`.realism`). Cross-field and geometric consistency (launch area
 inside the zone, cutoff <= influence radius, ...) lives in
 :mod:`redcrl_jsbsim.scenario.checks`, where each failure can name its field.
 Units are SI; angles end in ``_deg`` in the file.
@@ -15,57 +16,14 @@ import json
 from pathlib import Path
 from typing import Annotated, Any, Literal, Union
 
-from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, PrivateAttr, model_validator
+from pydantic import Field, PrivateAttr, model_validator
 from pydantic import Strict as StrictType
 
+from redcrl_jsbsim.scenario.fields import (MAX_DISTANCE_M, MAX_SPEED_MPS, MAX_THREATS, AngleRange, Distance,
+                                           FractionRange, Point, PositiveRange, SpeedRange, Strict,
+                                           Text, Weight, range_of)
+from redcrl_jsbsim.scenario.realism import Atmosphere, SensorErrors
 from redcrl_jsbsim.validate import Int, Real
-
-
-def _scalar_to_pair(value: Any) -> Any:
-    """Let ``x`` stand for the fixed range ``[x, x]``."""
-    if isinstance(value, (int, float)) and not isinstance(value, bool):
-        return (value, value)
-    return value
-
-
-def _ordered(pair: tuple[float, float]) -> tuple[float, float]:
-    if pair[0] > pair[1]:
-        raise ValueError(f"a range [lo, hi] with lo <= hi, got [{pair[0]}, {pair[1]}]")
-    return pair
-
-
-MAX_DISTANCE_M = 1e6
-"""Largest zone side, coordinate, radius or sensor range (1000 km; the default zone is 100 km)."""
-MAX_SPEED_MPS = 1000.0
-"""Fastest target or threat."""
-MAX_THREATS = 64
-"""Most threats in a scenario, a reset (``n_threats``) or a threat sweep."""
-MAX_WEIGHT = 1e6
-"""Largest magnitude of a reward weight."""
-
-
-def _range(**bounds: float) -> Any:
-    """A ``[lo, hi]`` range whose two ends both satisfy ``bounds`` (ge, gt, le, lt)."""
-    end = Annotated[Real, Field(**bounds)]
-    return Annotated[tuple[end, end], BeforeValidator(_scalar_to_pair), AfterValidator(_ordered)]
-
-
-PositiveRange = _range(gt=0, le=MAX_DISTANCE_M)
-NonNegativeRange = _range(ge=0, le=MAX_DISTANCE_M)
-SpeedRange = _range(ge=0, le=MAX_SPEED_MPS)
-FractionRange = _range(ge=0, le=1)
-AngleRange = _range(ge=-360, le=360)
-Coordinate = Annotated[Real, Field(ge=-MAX_DISTANCE_M, le=MAX_DISTANCE_M)]
-Point = tuple[Coordinate, Coordinate]
-Distance = Annotated[Real, Field(gt=0, le=MAX_DISTANCE_M)]
-Weight = Annotated[Real, Field(ge=-MAX_WEIGHT, le=MAX_WEIGHT)]
-Text = Annotated[str, StrictType(), Field(max_length=10_000)]
-
-
-class Strict(BaseModel):
-    """Base of every section: unknown keys are errors; loaded scenarios are immutable."""
-
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class Reference(Strict):
@@ -98,8 +56,8 @@ class Rect(Strict):
 class Uav(Strict):
     launch_area: Rect
     altitude_m: PositiveRange
-    tas_mps: _range(gt=0, le=MAX_SPEED_MPS)
-    heading_offset_deg: _range(ge=-180, le=180) = (0.0, 0.0)
+    tas_mps: range_of(gt=0, le=MAX_SPEED_MPS)
+    heading_offset_deg: range_of(ge=-180, le=180) = (0.0, 0.0)
     """Initial heading relative to the bearing of the target's start."""
 
 
@@ -161,7 +119,7 @@ class Threats(Strict):
 
     count: Int = Field(ge=0, le=MAX_THREATS)
     along_fraction: FractionRange
-    lateral_offset_m: _range(ge=-1e6, le=1e6)
+    lateral_offset_m: range_of(ge=-1e6, le=1e6)
     influence_radius_m: PositiveRange
     cutoff_radius_m: PositiveRange
     motion: ThreatMotion = Stationary(kind="stationary")
@@ -173,6 +131,8 @@ class Sensor(Strict):
     range_m: Distance
     azimuth_deg: Real = Field(90.0, gt=0, le=90)
     front_half_width_deg: Real = Field(30.0, gt=0, lt=90)
+    errors: SensorErrors = SensorErrors()
+    """Navigation error, detection probability, range / bearing noise, target datalink (default: none)."""
 
 
 class Mission(Strict):
@@ -244,6 +204,8 @@ class Scenario(Strict):
     mission: Mission
     curriculum: Curriculum
     reward: Reward = Reward()
+    atmosphere: Atmosphere = Atmosphere()
+    """Steady wind, gusts and turbulence (default: still air)."""
     _source: Path | None = PrivateAttr(None)
 
     @model_validator(mode="before")

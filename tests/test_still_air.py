@@ -1,0 +1,24 @@
+"""Still air and perfect sensors are the defaults: lrgde_quick flies exactly as before moving air existed.
+
+The fixture was recorded on main (a68b793) before the atmosphere and sensor-error sections were added.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from redcrl_jsbsim.env import LRGDEEnv
+from redcrl_jsbsim.guidance import ScriptedGuidance
+from redcrl_jsbsim.runner import iter_episodes
+
+FIXTURE = Path(__file__).parent / "data" / "lrgde_quick_scripted_seeds_0_99.json"
+
+
+def test_lrgde_quick_scripted_seeds_0_to_99_are_bit_identical_to_before() -> None:
+    recorded = json.loads(FIXTURE.read_text())["episodes"]
+    env = LRGDEEnv("lrgde_quick")
+    flown = [[r.seed, r.reason, r.steps, float(r.episode_return).hex(), float(r.final_distance_m).hex()]
+             for r in iter_episodes(env, ScriptedGuidance.for_env(env), 100, seed=0, progress=False)]
+    env.close()
+    assert flown == recorded
