@@ -1,9 +1,12 @@
 """Env steps per second against raw JSBSim decisions per second, measured in the same run.
 
     python bench/env_step.py [--scenario lrgde_default] [--rounds 5] [--steps 3000] [--envs 4]
+    python bench/env_step.py --scenario lrgde_default_weather   # wind, gusts, turbulence, sensor errors on
 
 Raw = the bundled JSBSim f16 alone (no autopilot, no Python around it): 12
-``run()`` calls per 0.1 s decision. Flight core = the project's n_z autopilot
+``run()`` calls per 0.1 s decision, in the scenario's air (its steady wind and
+turbulence model, drawn once: turbulence is JSBSim's own work on both sides of
+the ratio; a still-air raw rate is printed beside it). Flight core = the project's n_z autopilot
 flying the same aircraft (issue 2). Env = ``LRGDEEnv.step`` with pre-drawn
 random actions on the default scenario, resets included. The three are
 measured back to back in many short rounds and the ratio is the median of
@@ -25,11 +28,15 @@ import jsbsim
 import numpy as np
 
 from redcrl_jsbsim.env import LRGDEEnv
+from redcrl_jsbsim.env.weather import draw_atmosphere
+from redcrl_jsbsim.flight import STILL_AIR, Atmosphere
+from redcrl_jsbsim.flight.atmosphere import FT, start_turbulence
+from redcrl_jsbsim.scenario import load_scenario
 
 SUBSTEPS = 12
 
 
-def raw_fdm() -> jsbsim.FGFDMExec:
+def raw_fdm(air: Atmosphere = STILL_AIR) -> jsbsim.FGFDMExec:
     fdm = jsbsim.FGFDMExec(str(Path(jsbsim.get_default_root_dir())))
     fdm.set_debug_level(0)
     fdm.load_model("f16")
@@ -40,6 +47,10 @@ def raw_fdm() -> jsbsim.FGFDMExec:
     fdm.run_ic()
     fdm["propulsion/set-running"] = -1
     fdm["fcs/throttle-cmd-norm"] = 0.6
+    fdm["atmosphere/randomseed"] = air.seed
+    fdm["atmosphere/wind-north-fps"] = air.wind_north_mps / FT
+    fdm["atmosphere/wind-east-fps"] = air.wind_east_mps / FT
+    start_turbulence(fdm, air)
     return fdm
 
 
@@ -105,7 +116,9 @@ def main() -> None:
 
     per_env, total, kept = memory_per_env(args.scenario, args.envs)
     env = kept[0]
-    fdm = raw_fdm()
+    sc = load_scenario(args.scenario)
+    air = draw_atmosphere(sc.atmosphere, np.random.default_rng(0), sc.timing.time_limit_s)
+    fdm, still_fdm = raw_fdm(air), raw_fdm()
     actions = np.random.default_rng(0).uniform(-1.0, 1.0, (args.steps, 1)).astype(np.float32)
     raw_rate(fdm, 200), core_rate(env, actions, 200), env_rate(env, actions, 200, 0)  # warm-up
     raws, cores, envs, env_ratios, core_ratios = [], [], [], [], []
@@ -116,12 +129,18 @@ def main() -> None:
         env_ratios.append(envs[-1] / raws[-1])
         core_ratios.append(cores[-1] / raws[-1])
     raw, core, env_steps = (statistics.median(x) for x in (raws, cores, envs))
+    raw_still = statistics.median(raw_rate(still_fdm, args.steps) for _ in range(3))
     for e in kept:
         e.close()
 
-    print(f"scenario {args.scenario}, aircraft f16, random actions, {args.rounds} rounds x {args.steps} "
-          f"decisions each (medians)")
-    print(f"raw JSBSim decisions/s ({SUBSTEPS} run() calls): {raw:,.0f}")
+    weather = "still air" if sc.atmosphere.still else (
+        f"wind {air.wind_mps:.1f} m/s, turbulence {sc.atmosphere.turbulence.model} "
+        f"(severity {sc.atmosphere.turbulence.severity}), gusts {'on' if sc.atmosphere.gusts else 'off'}")
+    sensors = "perfect sensors" if sc.sensor.errors.perfect else "sensor errors on"
+    print(f"scenario {args.scenario} ({weather}; {sensors}), aircraft f16, random actions, {args.rounds} rounds x "
+          f"{args.steps} decisions each (medians)")
+    print(f"raw JSBSim decisions/s ({SUBSTEPS} run() calls, the scenario's air): {raw:,.0f}  "
+          f"(in still air: {raw_still:,.0f})")
     print(f"flight core decisions/s: {core:,.0f}  (core / raw {statistics.median(core_ratios):.2f})")
     print(f"env steps/s: {env_steps:,.0f}")
     print(f"env Python per step beyond the flight core: {1e6 * (1 / env_steps - 1 / core):.1f} us")

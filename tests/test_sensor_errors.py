@@ -28,13 +28,18 @@ def threat_at(e: float, n: float) -> Threat:
     return Threat(Stationary(e, n), 1000.0, 500.0)
 
 
+def sense(m: SensorErrorModel, threats: tuple[Threat, ...] = ()):
+    """What the model reports at the origin, flying north at 1000 m and 200 m/s."""
+    return m.sense(0.0, 0.0, 1000.0, 0.0, 200.0, SENSOR.hits(0.0, 0.0, 0.0, threats))
+
+
 def test_navigation_error_wanders_as_a_gauss_markov_process() -> None:
     m = model(navigation={"position_sigma_m": 50.0, "heading_sigma_deg": 2.0, "correlation_time_s": 20.0})
     m.reset(np.random.default_rng(0), 0.0, 0.0)
     east = []
     for _ in range(40_000):
         m.advance(0.0, 0.0)
-        east.append(m.sense(0.0, 0.0, 1000.0, 0.0, 200.0, []).e_m)
+        east.append(sense(m).e_m)
     x = np.array(east)
     a = math.exp(-0.1 / 20.0)
     assert np.std(x) == pytest.approx(50.0, rel=0.15)
@@ -46,7 +51,7 @@ def test_detection_probability_per_sector_and_step() -> None:
     m = model(detection_probability={"left": 0.0, "front": 0.5, "right": 1.0})
     m.reset(np.random.default_rng(1), 0.0, 0.0)
     ahead, left = threat_at(0.0, 2000.0), threat_at(-2000.0, 1000.0)
-    seen = [m.sense(0.0, 0.0, 1000.0, 0.0, 200.0, [ahead, left]).reading.index for _ in range(4000)]
+    seen = [sense(m, (ahead, left)).reading.index for _ in range(4000)]
     assert all(s[LEFT] == EMPTY for s in seen)
     assert np.mean([s[FRONT] == 0 for s in seen]) == pytest.approx(0.5, abs=0.03)
 
@@ -54,7 +59,7 @@ def test_detection_probability_per_sector_and_step() -> None:
 def test_range_and_bearing_noise() -> None:
     m = model(range_sigma_m=40.0, bearing_sigma_deg=1.0)
     m.reset(np.random.default_rng(2), 0.0, 0.0)
-    readings = [m.sense(0.0, 0.0, 1000.0, 0.0, 200.0, [threat_at(0.0, 3000.0)]).reading for _ in range(4000)]
+    readings = [sense(m, (threat_at(0.0, 3000.0),)).reading for _ in range(4000)]
     d = np.array([r.distance[FRONT] for r in readings])
     b = np.array([r.bearing[FRONT] for r in readings])
     assert d.mean() == pytest.approx(3000.0, abs=3.0) and d.std() == pytest.approx(40.0, rel=0.1)
@@ -67,7 +72,7 @@ def test_target_link_is_delayed_by_whole_decisions() -> None:
     sensed = []
     for k in range(1, 8):
         m.advance(10.0 * k, 100.0)
-        sensed.append(m.sense(0.0, 0.0, 1000.0, 0.0, 200.0, []).target_e_m)
+        sensed.append(sense(m).target_e_m)
     assert sensed == [0.0, 0.0, 0.0, 10.0, 20.0, 30.0, 40.0]  # decision k sees the position of k - 3
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 import subprocess
 import sys
@@ -16,7 +17,7 @@ from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.flight import STILL_AIR, Atmosphere, FlightCore, FlightStatus, Gust, InitialConditions, wind_from
 from redcrl_jsbsim.guidance import ScriptedGuidance
 from redcrl_jsbsim.paths import PROJECT_ROOT
-from redcrl_jsbsim.runner import run_episodes
+from redcrl_jsbsim.runner import iter_episodes, run_episodes
 from redcrl_jsbsim.scenario import load_scenario
 
 MODERATE = Atmosphere(turbulence=3, severity=4, windspeed_20ft_mps=15.4)
@@ -162,3 +163,44 @@ def test_evaluate_exits_2_with_one_line_on_bad_weather_and_sensor_values(tmp_pat
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith(f"error: {path}: {field}")  # a range names its end: [0]
+
+
+def test_sweep_over_a_scenario_key_flies_the_same_seeds_per_value(tmp_path: Path) -> None:
+    from redcrl_jsbsim.runner.sweep import parse_sweep, scenario_sweep, sweep_table
+
+    key, values = parse_sweep("atmosphere.turbulence.severity=light,severe")
+    assert (key, values) == ("atmosphere.turbulence.severity", ["light", "severe"])
+    assert parse_sweep("atmosphere.wind.speed_mps=0,12.5")[1] == [0, 12.5]
+    for bad in ("atmosphere.wind.speed_mps", "=1,2", "a..b=1", "atmosphere.wind.speed_mps=1,,2"):
+        with pytest.raises(ConfigError, match="--sweep"):
+            parse_sweep(bad)
+    scenario = Path(__file__).parent / "data" / "tiny_quick.yaml"
+    env = LRGDEEnv(scenario)
+    policy = ScriptedGuidance.for_env(env)
+    labels = []
+
+    def play(options: dict, label: str):
+        labels.append(label)
+        return iter_episodes(env, policy, 2, 0, options, progress=False)
+
+    summaries = scenario_sweep(play, scenario, "atmosphere.wind.speed_mps", [0, 40])
+    assert list(summaries) == [0, 40] and all(s.episodes == 2 for s in summaries.values())
+    assert labels == ["atmosphere.wind.speed_mps=0", "atmosphere.wind.speed_mps=40"]
+    assert env.flight.atmosphere.wind_mps == pytest.approx(40.0)  # the last point flew in its wind
+    assert sweep_table(summaries, key).startswith(f"| {key} | 0 | 40 |")
+    with pytest.raises(ConfigError, match="atmosphere.wind.speed_mps"):
+        scenario_sweep(play, scenario, "atmosphere.wind.speed_mps", [5, -1])
+    assert len(labels) == 2  # a bad value fails before any point flies
+    env.close()
+
+
+def test_evaluate_sweep_writes_table_json_and_plot(tmp_path: Path) -> None:
+    scenario = Path(__file__).parent / "data" / "tiny_quick.yaml"
+    proc = subprocess.run([sys.executable, "evaluate.py", "--scenario", str(scenario), "--episodes", "1",
+                           "--sweep", "atmosphere.wind.speed_mps=0,20", "--out", str(tmp_path), "--no-progress"],
+                          cwd=PROJECT_ROOT, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    stem = tmp_path / "sweep_atmosphere_wind_speed_mps"
+    assert stem.with_suffix(".md").read_text() in proc.stdout
+    assert [p["value"] for p in json.loads(stem.with_suffix(".json").read_text())["points"]] == [0, 20]
+    assert stem.with_suffix(".png").read_bytes().startswith(b"\x89PNG")

@@ -3,6 +3,7 @@
     python evaluate.py --policy scripted --scenario scenarios/lrgde_default.yaml --episodes 100 --seed 0
     python evaluate.py --checkpoint runs/redcrl_lrgde_quick_seed0 --scenario lrgde_quick --episodes 100
     python evaluate.py --checkpoint RUN_DIR --scenario lrgde_default --threat-sweep 5..10   # paper Table 4
+    python evaluate.py --scenario lrgde_quick --sweep atmosphere.wind.speed_mps=0,10,20,30   # one scenario key
     python evaluate.py --runs runs/redcrl_* runs/td3_* --test-episodes 100   # Tables 2, 3, 5 + DSR plot
 
 Episode i uses seed ``--seed + i``. Bad input (a broken scenario file, an
@@ -34,7 +35,8 @@ from redcrl_jsbsim.runner.comparison import write_comparison
 from redcrl_jsbsim.runner.evaluation import with_progress
 from redcrl_jsbsim.runner.parallel_eval import iter_parallel_episodes
 from redcrl_jsbsim.runner.rollout import env_for
-from redcrl_jsbsim.runner.sweep import parse_range, sweep_table, threat_sweep
+from redcrl_jsbsim.runner.plots import plot_sweep
+from redcrl_jsbsim.runner.sweep import parse_range, parse_sweep, scenario_sweep, sweep_json, sweep_table, threat_sweep
 from redcrl_jsbsim.scenario.schema import MAX_THREATS
 from redcrl_jsbsim.validate import MAX_SEED, check_output_dir
 
@@ -52,13 +54,16 @@ def build_parser() -> argparse.ArgumentParser:
                         help="where a checkpoint policy runs (default: cpu, where AIT is reported)")
     parser.add_argument("--threat-sweep", metavar="LOW..HIGH", default=None,
                         help="repeat the evaluation for each number of threats, e.g. 5..10 (paper Table 4)")
+    parser.add_argument("--sweep", metavar="KEY=V1,V2,...", default=None,
+                        help="repeat the evaluation for each value of one scenario key, e.g. "
+                             "atmosphere.wind.speed_mps=0,10,20 (with --out: sweep_KEY.md / .json / .png)")
     parser.add_argument("--runs", nargs="+", metavar="RUN_DIR", default=None,
                         help="compare training runs instead: Tables 2 and 5, DSR plot (and Table 3 with --test-episodes)")
     parser.add_argument("--test-episodes", type=non_negative_int, default=0, metavar="N",
                         help="with --runs: test each run's checkpoint on N episodes for Table 3 and AIT (default: 0)")
     parser.add_argument("--out", metavar="DIR", default=None,
                         help="where --runs writes its tables and plot (default: runs/comparison) and "
-                             "--threat-sweep its table (only when given)")
+                             "--threat-sweep / --sweep their tables (only when given)")
     parser.add_argument("--scenario", default="lrgde_default",
                         help="scenario YAML file or a name in scenarios/ (default: %(default)s)")
     parser.add_argument("--episodes", type=positive_int, default=100, help="number of episodes (default: 100)")
@@ -163,29 +168,49 @@ def check_workers(args: argparse.Namespace) -> None:
 
 
 def sweep(args: argparse.Namespace, env: gym.Env, policy: Policy) -> int:
-    """--threat-sweep: SR per number of threats (paper Table 4), printed and written to OUT/threat_sweep.md."""
-    counts = parse_range(args.threat_sweep)
-    options = {k: v for k, v in reset_options(args).items() if k != "n_threats"}
-    table = sweep_table(threat_sweep(episodes(args, env, policy), counts, options))
+    """--threat-sweep (paper Table 4) or --sweep KEY=...: SR per point, printed; with --out also written."""
+    play = episodes(args, env, policy)
+    if args.threat_sweep is not None:
+        options = {k: v for k, v in reset_options(args).items() if k != "n_threats"}
+        summaries = threat_sweep(play, parse_range(args.threat_sweep), options)
+        axis, stem = "threats", "threat_sweep"
+    else:
+        axis, values = parse_sweep(args.sweep)
+        summaries = scenario_sweep(play, args.scenario, axis, values, reset_options(args))
+        stem = f"sweep_{axis.replace('.', '_')}"
+    table = sweep_table(summaries, axis)
     print(table)
     if args.out:
+        out = Path(args.out)
         try:
-            path = write_atomically(Path(args.out) / "threat_sweep.md", lambda f: f.write(table.encode()))
+            written = [write_atomically(out / f"{stem}.md", lambda f: f.write(table.encode()))]
+            if args.sweep is not None:
+                text = sweep_json(summaries, axis)
+                written.append(write_atomically(out / f"{stem}.json", lambda f: f.write(text.encode())))
+                written.append(plot_sweep({describe_policy(args): summaries}, axis, out / f"{stem}.png"))
         except OSError as exc:
             raise ConfigError(args.out, "--out", f"a writable directory ({exc.strerror or exc})") from None
-        print(f"wrote {path}")
+        print("wrote " + ", ".join(str(p) for p in written))
     return 0
+
+
+def describe_policy(args: argparse.Namespace) -> str:
+    return f"checkpoint {Path(args.checkpoint).name}" if args.policy == "checkpoint" else args.policy
 
 
 def check_arguments(args: argparse.Namespace) -> None:
     """Everything that can be checked before a simulation: ranges, seeds and where the outputs go."""
+    if args.threat_sweep is not None and args.sweep is not None:
+        raise ConfigError(None, "--sweep", "one axis at a time; got --threat-sweep too")
     if args.threat_sweep is not None:
         parse_range(args.threat_sweep)
+    if args.sweep is not None:
+        parse_sweep(args.sweep)
     if args.n_threats is not None and args.n_threats > MAX_THREATS:
         raise ConfigError(None, "--n-threats", f"an integer 0..{MAX_THREATS}, got {args.n_threats}")
     if args.seed + args.episodes - 1 > MAX_SEED:
         raise ConfigError(None, "--seed", f"seeds up to {MAX_SEED} for all {args.episodes} episodes, got {args.seed}")
-    if args.runs or (args.threat_sweep is not None and args.out):
+    if args.runs or ((args.threat_sweep is not None or args.sweep is not None) and args.out):
         check_output_dir(out_dir(args), "--out")
     if args.record is not None:
         check_output_dir(args.record, "--record")
@@ -198,8 +223,9 @@ def main(argv: list[str] | None = None) -> int:
     results: list[EpisodeResult] = []
     env = None
     try:
-        if (args.runs or args.threat_sweep is not None) and (args.record or args.mavlink):
-            mode = "--runs" if args.runs else "--threat-sweep"
+        swept = args.threat_sweep is not None or args.sweep is not None
+        if (args.runs or swept) and (args.record or args.mavlink):
+            mode = "--runs" if args.runs else "--threat-sweep / --sweep"
             raise ConfigError(None, "--record/--mavlink", f"a plain evaluation; {mode} does not record or stream")
         check_arguments(args)
         if args.runs:
@@ -207,7 +233,7 @@ def main(argv: list[str] | None = None) -> int:
         check_workers(args)
         env = make_env(args)
         policy = make_policy(args, env)
-        if args.threat_sweep is not None:
+        if swept:
             return sweep(args, env, policy)
         observers = make_observers(args, env)
         print(describe(args, env), flush=True)

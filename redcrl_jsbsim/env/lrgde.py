@@ -243,7 +243,8 @@ class LRGDEEnv(gym.Env[np.ndarray, np.ndarray]):
         heading = st.yaw_rad
         dpsi_los = relative_bearing(de, dn, heading)
         closure = (de * (st.v_east_mps - tgt.ve) + dn * (st.v_north_mps - tgt.vn)) / d_los if d_los > 0.0 else 0.0
-        reading = self._sensor.scan(ue, un, heading, threats)
+        hits = self._sensor.hits(ue, un, heading, threats)
+        reading = self._sensor.pick(hits)
         self._sectors = reading.index  # snapshot() reuses it: recorders call it every step
         status = self._core.status  # type: ignore[union-attr]
         hit = first_threat_hit(ue, un, threats)
@@ -257,7 +258,7 @@ class LRGDEEnv(gym.Env[np.ndarray, np.ndarray]):
         if self._errors is None:
             self._sensed = sensed = Sensed(ue, un, st.alt_m, heading, st.tas_mps, tgt.e, tgt.n, d_los, dpsi_los, reading)
         else:
-            self._sensed = sensed = self._errors.sense(ue, un, st.alt_m, heading, st.tas_mps, threats)
+            self._sensed = sensed = self._errors.sense(ue, un, st.alt_m, heading, st.tas_mps, hits)
         obs = self.observation_scale.encode(sensed.tas_mps, sensed.alt_m, st.nz_g, sensed.d_los_m,
                                             sensed.dpsi_los_rad, sensed.reading)
         info = {

@@ -21,13 +21,12 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from typing import NamedTuple, Sequence
+from typing import NamedTuple
 
 import numpy as np
 
 from redcrl_jsbsim.env.sensing import Sensor, SensorReading
 from redcrl_jsbsim.scenario.realism import SensorErrors
-from redcrl_jsbsim.world import Threat
 
 _PI, _TAU = math.pi, 2.0 * math.pi
 
@@ -54,9 +53,10 @@ class SensorErrorModel:
         nav = errors.navigation
         self._a = math.exp(-decision_period_s / nav.correlation_time_s)
         self._b = math.sqrt(1.0 - self._a * self._a)
-        #: sigma of the navigation errors: east, north, altitude, heading, speed
-        self._sigma = np.array([nav.position_sigma_m, nav.position_sigma_m, nav.altitude_sigma_m,
-                                math.radians(nav.heading_sigma_deg), nav.speed_sigma_mps])
+        #: sigma of the navigation errors: east, north, altitude, heading, speed (Python floats: five
+        #: numbers per step are cheaper than numpy arrays)
+        self._sigma = (nav.position_sigma_m, nav.position_sigma_m, nav.altitude_sigma_m,
+                       math.radians(nav.heading_sigma_deg), nav.speed_sigma_mps)
         p = errors.detection_probability
         self._p_detect = (p.left, p.front, p.right)
         self._range_sigma = errors.range_sigma_m
@@ -65,51 +65,52 @@ class SensorErrorModel:
         self._target_sigma = errors.target.position_sigma_m
         self._sensor = sensor
         self._rng = np.random.default_rng(0)
-        self._nav = np.zeros(5)
+        self._nav = [0.0] * 5
         self._target_history: deque[tuple[float, float]] = deque(maxlen=self._delay + 1)
 
     def reset(self, rng: np.random.Generator, target_e: float, target_n: float) -> None:
         """A new episode: navigation errors from their stationary distribution, the datalink filled
         with the target's start (nothing older exists)."""
         self._rng = rng
-        self._nav = self._sigma * rng.standard_normal(5)
+        self._nav = [s * z for s, z in zip(self._sigma, rng.standard_normal(5).tolist())]
         self._target_history.clear()
         self._target_history.extend([(target_e, target_n)] * (self._delay + 1))
 
     def advance(self, target_e: float, target_n: float) -> None:
         """One decision later: the navigation errors wander, the datalink gets the target's position."""
-        self._nav = self._a * self._nav + self._b * self._sigma * self._rng.standard_normal(5)
+        a, b = self._a, self._b
+        self._nav = [a * x + b * s * z for x, s, z in zip(self._nav, self._sigma, self._rng.standard_normal(5).tolist())]
         self._target_history.append((target_e, target_n))
 
     def sense(self, e: float, n: float, alt: float, heading: float, tas: float,
-              threats: Sequence[Threat]) -> Sensed:
-        """The sensed own state, target line of sight and threat reading at the true (e, n, heading)."""
+              hits: list[tuple[int, float, float]]) -> Sensed:
+        """The sensed own state, target line of sight and threat reading at the true (e, n, heading);
+        ``hits`` are the true (index, distance, bearing) of the threats in range (``Sensor.hits``)."""
         de, dn, dh, dpsi, dv = self._nav
         se, sn, s_heading = e + de, n + dn, (heading + dpsi) % _TAU
-        rng = self._rng
+        z = self._rng.standard_normal(2 + 2 * len(hits)).tolist()  # target east, north, then range, bearing per hit
         te, tn = self._target_history[0]
-        noise = self._target_sigma * rng.standard_normal(2)
-        te, tn = te + float(noise[0]), tn + float(noise[1])
+        te, tn = te + self._target_sigma * z[0], tn + self._target_sigma * z[1]
         lx, ly = te - se, tn - sn
         d_los = math.hypot(lx, ly)
         dpsi_los = (math.atan2(lx, ly) - s_heading + _PI) % _TAU - _PI
         return Sensed(se, sn, alt + dh, s_heading, tas + dv, te, tn, d_los, dpsi_los,
-                      self._measure_threats(e, n, heading, threats))
+                      self._measure_threats(hits, z[2:]))
 
-    def _measure_threats(self, e: float, n: float, heading: float, threats: Sequence[Threat]) -> SensorReading:
-        sensor, rng = self._sensor, self._rng
-        hits = sensor.hits(e, n, heading, threats)
+    def _measure_threats(self, hits: list[tuple[int, float, float]], z: list[float]) -> SensorReading:
+        sensor = self._sensor
         if not hits:
             return sensor.pick(())
-        draws = rng.random(len(hits))
-        noise = rng.standard_normal((len(hits), 2))
+        draws = self._rng.random(len(hits)).tolist()
         measured = []
-        for (i, d, b), u, (nd, nb) in zip(hits, draws, noise):
+        p_detect, range_sigma, bearing_sigma, range_m = self._p_detect, self._range_sigma, self._bearing_sigma, \
+            sensor.range_m
+        for j, (i, d, b) in enumerate(hits):
             k = sensor.sector_of(b)
-            if k < 0 or u >= self._p_detect[k]:
+            if k < 0 or draws[j] >= p_detect[k]:
                 continue
-            d_m = max(d + self._range_sigma * float(nd), 0.0)
-            b_m = (b + self._bearing_sigma * float(nb) + _PI) % _TAU - _PI
-            if d_m <= sensor.range_m:
+            d_m = max(d + range_sigma * z[2 * j], 0.0)
+            b_m = (b + bearing_sigma * z[2 * j + 1] + _PI) % _TAU - _PI
+            if d_m <= range_m:
                 measured.append((i, d_m, b_m))
         return sensor.pick(measured)

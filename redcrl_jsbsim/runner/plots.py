@@ -1,4 +1,4 @@
-"""DSR against training episode for several runs, in the style of the paper's Fig. 11.
+"""DSR against training episode for several runs (the paper's Fig. 11), and SR along a sweep.
 
 Drawn with matplotlib's object API on an Agg canvas (headless, leaves pyplot's
 global state alone) and written atomically.
@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import BinaryIO
+from typing import Any, BinaryIO
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -60,7 +60,34 @@ def plot_dsr_curves(runs: DSRRuns, path: str | Path, csr: float = CSR, title: st
     ax.legend(loc="lower right", fontsize=8)
     if title:
         ax.set_title(title)
+    return _write_png(fig, path)
 
+
+def plot_sweep(series: Mapping[str, Mapping[Any, Any]], axis: str, path: str | Path) -> Path:
+    """SR against the swept value, one line per label; ``series`` maps label -> {value: EvaluationSummary}.
+
+    Numeric values are placed on a numeric axis, anything else (names) at equal spacing."""
+    fig = Figure(figsize=(6.4, 4.0), dpi=120, layout="constrained")
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
+    for label, summaries in series.items():
+        values = list(summaries)
+        numeric = all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in values)
+        x = values if numeric else list(range(len(values)))
+        episodes = max(s.episodes for s in summaries.values())
+        ax.plot(x, [summaries[v].success_rate for v in values], marker="o", linewidth=1.6,
+                label=f"{label} ({episodes} episodes per point)")
+        if not numeric:
+            ax.set_xticks(x, [str(v) for v in values])
+    ax.set_xlabel(axis)
+    ax.set_ylabel("SR")
+    ax.set_ylim(0.0, 1.02)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="lower left", fontsize=8)
+    return _write_png(fig, path)
+
+
+def _write_png(fig: Figure, path: str | Path) -> Path:
     def write(handle: BinaryIO) -> None:
         fig.savefig(handle, format="png")
 

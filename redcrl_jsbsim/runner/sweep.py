@@ -1,13 +1,26 @@
-"""Test a policy against a growing number of threats (paper Table 4)."""
+"""Test a policy along one axis: the number of threats (paper Table 4) or any one scenario key.
+
+Every point of a sweep flies the same seeded episodes; only the swept value
+changes. ``--threat-sweep 5..10`` sweeps the ``n_threats`` reset option;
+``--sweep atmosphere.wind.speed_mps=0,10,20`` loads the scenario once per value
+with that key overridden (validated like the file itself, so a bad value is the
+usual ConfigError naming the file and the field) and resets with it.
+"""
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Sequence
+import json
+import math
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from pathlib import Path
 from typing import Any
+
+import yaml
 
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.runner.evaluation import EvaluationSummary, summarize
 from redcrl_jsbsim.runner.rollout import EpisodeResult
+from redcrl_jsbsim.scenario import load_scenario
 from redcrl_jsbsim.scenario.schema import MAX_THREATS
 
 
@@ -25,21 +38,55 @@ def parse_range(text: str) -> list[int]:
     return counts
 
 
+def parse_sweep(text: str) -> tuple[str, list[Any]]:
+    """``KEY=v1,v2,...`` -> (dotted scenario key, the values read as YAML scalars: numbers or names)."""
+    key, sep, values = text.partition("=")
+    items = [v.strip() for v in values.split(",")] if sep else []
+    if not key.strip() or not items or any(not v for v in items) or any(not part for part in key.split(".")):
+        raise ConfigError(None, "--sweep", f"KEY=v1,v2,... such as atmosphere.wind.speed_mps=0,5,10, got {text!r}")
+    return key.strip(), [yaml.safe_load(v) for v in items]
+
+
 Play = Callable[[dict[str, Any], str], Iterable[EpisodeResult]]
 """(reset options, progress label) -> the evaluation's episodes (serial or on worker processes)."""
 
 
+def sweep(play: Play, points: Mapping[Any, tuple[dict[str, Any], str]], options: dict[str, Any] | None = None
+          ) -> dict[Any, EvaluationSummary]:
+    """The same seeded episodes at every point; ``points`` maps a value to (its reset options, its label)."""
+    return {value: summarize(list(play({**(options or {}), **point}, label)))
+            for value, (point, label) in points.items()}
+
+
 def threat_sweep(play: Play, counts: Sequence[int], options: dict[str, Any] | None = None
                  ) -> dict[int, EvaluationSummary]:
-    """The same seeded episodes for every threat count (only ``n_threats`` changes between rows)."""
-    return {n: summarize(list(play({**(options or {}), "n_threats": n}, f"{n} threats"))) for n in counts}
+    """One point per number of threats (only ``n_threats`` changes between rows)."""
+    return sweep(play, {n: ({"n_threats": n}, f"{n} threats") for n in counts}, options)
 
 
-def sweep_table(summaries: dict[int, EvaluationSummary]) -> str:
-    """Markdown shaped like paper Table 4: one column per threat count, rows SR and episodes."""
-    counts = list(summaries)
-    header = "| threats | " + " | ".join(str(n) for n in counts) + " |"
-    rule = "|---|" + "---|" * len(counts)
-    sr = "| SR | " + " | ".join(f"{summaries[n].success_rate:.0%}" for n in counts) + " |"
-    eps = "| episodes | " + " | ".join(str(summaries[n].episodes) for n in counts) + " |"
-    return "\n".join((header, rule, sr, eps)) + "\n"
+def scenario_sweep(play: Play, scenario: str | Path, key: str, values: Sequence[Any],
+                   options: dict[str, Any] | None = None) -> dict[Any, EvaluationSummary]:
+    """One point per value of the scenario ``key``; every variant is loaded (and checked) before any flight."""
+    variants = {value: ({"scenario": load_scenario(scenario, overrides={key: value})}, f"{key}={value}")
+                for value in values}
+    return sweep(play, variants, options)
+
+
+def sweep_table(summaries: Mapping[Any, EvaluationSummary], axis: str = "threats") -> str:
+    """Markdown shaped like paper Table 4: one column per point, rows SR, the failure reasons and episodes."""
+    labels = list(summaries)
+    header = f"| {axis} | " + " | ".join(str(v) for v in labels) + " |"
+    rule = "|---|" + "---|" * len(labels)
+    sr = "| SR | " + " | ".join(f"{summaries[v].success_rate:.0%}" for v in labels) + " |"
+    reasons = "| failures | " + " | ".join(
+        ", ".join(f"{k} {n}" for k, n in summaries[v].reasons.items()) or "none" for v in labels) + " |"
+    eps = "| episodes | " + " | ".join(str(summaries[v].episodes) for v in labels) + " |"
+    return "\n".join((header, rule, sr, reasons, eps)) + "\n"
+
+
+def sweep_json(summaries: Mapping[Any, EvaluationSummary], axis: str) -> str:
+    """The sweep as JSON (axis, then one row per point: value, SR, successes, episodes, failure reasons)."""
+    rows = [{"value": v, "success_rate": s.success_rate, "successes": s.successes, "episodes": s.episodes,
+             "reasons": s.reasons, "mean_time_to_success_s": None if math.isnan(s.mean_time_to_success_s)
+             else s.mean_time_to_success_s} for v, s in summaries.items()]
+    return json.dumps({"axis": axis, "points": rows}, indent=1) + "\n"

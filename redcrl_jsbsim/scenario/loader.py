@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import types
 import typing
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -28,10 +29,20 @@ def resolve_scenario_path(name_or_path: str | Path) -> Path:
     return named_file(name_or_path, SCENARIOS_DIR, "scenario YAML files", SCENARIO_SUFFIXES)
 
 
-def load_scenario(name_or_path: str | Path) -> Scenario:
-    """Load, merge ``base`` files, validate and check a scenario; remember where it came from."""
+def load_scenario(name_or_path: str | Path, overrides: Mapping[str, Any] | None = None) -> Scenario:
+    """Load, merge ``base`` files, validate and check a scenario; remember where it came from.
+
+    ``overrides`` maps dotted keys (``atmosphere.wind.speed_mps``) to values laid over the file
+    before validation (what ``evaluate.py --sweep`` varies); errors still name the file and field.
+    """
     path = resolve_scenario_path(name_or_path)
-    scenario = validate_scenario(_read_merged(path, ()), path)
+    data = _read_merged(path, ())
+    for key, value in (overrides or {}).items():
+        nested: Any = value
+        for part in reversed(key.split(".")):
+            nested = {part: nested}
+        data = deep_merge(data, nested)
+    scenario = validate_scenario(data, path)
     scenario._source = path
     return scenario
 
