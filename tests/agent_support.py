@@ -2,10 +2,14 @@
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import importlib
+from collections.abc import Iterator
 from pathlib import Path
 from types import ModuleType
+
+import torch
 
 from redcrl_jsbsim.paths import PROJECT_ROOT
 
@@ -35,3 +39,16 @@ def tree_digest(path: Path) -> dict[str, str]:
     """sha256 of every file under ``path`` (to prove a failed command changed nothing)."""
     return {str(p.relative_to(path)): hashlib.sha256(p.read_bytes()).hexdigest()
             for p in sorted(path.rglob("*")) if p.is_file()}
+
+
+
+@contextlib.contextmanager
+def one_torch_thread() -> Iterator[None]:
+    """One intra-op thread, as training uses, restored after: a learner test with two threads on two shared cores
+    ran ~20x slower here."""
+    before = torch.get_num_threads()
+    torch.set_num_threads(1)
+    try:
+        yield
+    finally:
+        torch.set_num_threads(before)

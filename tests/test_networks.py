@@ -9,7 +9,8 @@ import torch
 from torch import nn
 
 from redcrl_jsbsim.agent.config import AgentConfig
-from redcrl_jsbsim.agent.networks import MaskedLSTM, build_actor, build_critic
+from redcrl_jsbsim.agent.networks import build_actor, build_critic
+from redcrl_jsbsim.agent.sequence import MaskedLSTM
 
 OBS, ACT, L = 11, 1, 6
 
@@ -82,6 +83,7 @@ def test_padding_matters_when_the_mask_says_real():
 
 @pytest.mark.parametrize("layers,bidirectional", [(1, True), (2, True), (2, False)])
 def test_masked_lstm_equals_torch_lstm_on_the_unpadded_sequence(layers, bidirectional):
+    """Values and weight gradients of every row equal those of nn.LSTM run on the row without its padding."""
     torch.manual_seed(3)
     masked = MaskedLSTM(5, 7, layers, bidirectional)
     ref = nn.LSTM(5, 7, layers, batch_first=True, bidirectional=bidirectional)
@@ -96,12 +98,25 @@ def test_masked_lstm_equals_torch_lstm_on_the_unpadded_sequence(layers, bidirect
     mask = torch.ones(4, 9, dtype=torch.bool)
     for b, n in enumerate(real):
         mask[b, : 9 - n] = False
-    with torch.no_grad():
-        out = masked(x, mask)
-        for b, n in enumerate(real):
-            _, (h, _) = ref(x[b : b + 1, 9 - n :])
-            expected = torch.cat([h[-2], h[-1]], dim=-1) if bidirectional else h[-1]
-            torch.testing.assert_close(out[b : b + 1], expected, rtol=0, atol=1e-6)
+    x[~mask] = 55.0  # padding content never matters
+    out = masked(x, mask)
+    weights = torch.randn(out.shape)
+    expected_loss = 0.0
+    for b, n in enumerate(real):
+        _, (h, _) = ref(x[b : b + 1, 9 - n :])
+        expected = torch.cat([h[-2], h[-1]], dim=-1) if bidirectional else h[-1]
+        torch.testing.assert_close(out[b : b + 1], expected, rtol=0, atol=1e-6)
+        expected_loss = expected_loss + (expected * weights[b]).sum()
+    # gradients too: no gradient flows into or through a padded step
+    (out * weights).sum().backward()
+    expected_loss.backward()
+    for layer in range(layers):
+        for name in ("weight_ih", "weight_hh", "bias_ih", "bias_hh"):
+            got = getattr(masked.forward_layers[layer], f"{name}_l0").grad
+            torch.testing.assert_close(got, getattr(ref, f"{name}_l{layer}").grad, rtol=1e-5, atol=1e-6)
+            if bidirectional:
+                got = getattr(masked.backward_layers[layer], f"{name}_l0").grad
+                torch.testing.assert_close(got, getattr(ref, f"{name}_l{layer}_reverse").grad, rtol=1e-5, atol=1e-6)
 
 
 def test_blpn_reads_o1_only_at_the_current_step():

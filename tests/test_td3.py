@@ -12,24 +12,28 @@ import torch
 from torch import nn
 
 from redcrl_jsbsim.agent.config import AgentConfig
-from redcrl_jsbsim.agent.networks import build_actor, build_critic
+from redcrl_jsbsim.agent.networks import Actor, Critic, build_actor, build_critic
 from redcrl_jsbsim.agent.td3 import TD3, smoothed_action, td_target
 
 GAMMA = 0.9
 
 
-class ConstActor(nn.Module):
-    """pi(h) = value for every history."""
+class ConstActor(Actor):
+    """pi(h) = value = tanh(z) for every history."""
 
     def __init__(self, value: float) -> None:
         super().__init__()
-        self.value = nn.Parameter(torch.tensor(float(value)))
+        self.z = nn.Parameter(torch.atanh(torch.tensor(float(value))))
 
-    def forward(self, obs_hist, act_hist, mask):
-        return self.value.expand(obs_hist.shape[0], 1)
+    @property
+    def value(self) -> torch.Tensor:
+        return torch.tanh(self.z)
+
+    def preactivation_on(self, window):
+        return self.z.expand(window.obs_hist.shape[0], 1)
 
 
-class LinearCritic(nn.Module):
+class LinearCritic(Critic):
     """Q(h, a) = slope * a + offset: a hand-set critic whose target is computable by hand."""
 
     def __init__(self, slope: float, offset: float) -> None:
@@ -37,7 +41,10 @@ class LinearCritic(nn.Module):
         self.slope = nn.Parameter(torch.tensor(float(slope)))
         self.offset = nn.Parameter(torch.tensor(float(offset)))
 
-    def forward(self, obs_hist, act_hist, mask, action):
+    def features_on(self, window):
+        return window.now
+
+    def q_from(self, features, action):
         return self.slope * action[:, 0] + self.offset
 
 
@@ -60,7 +67,7 @@ def batch(n: int, reward=0.0, terminated=0.0, truncated=0.0, weights=1.0, action
 
 
 def hand_set(actor_value=0.5, critics=((2.0, 0.0), (0.0, 3.0)), **kw) -> TD3:
-    c = cfg(n_critics=len(critics), **kw)
+    c = cfg(n_critics=len(critics), **{"preact_penalty": 0.0, **kw})  # z of a hand-set actor is not a network's
     return TD3(ConstActor(actor_value), [LinearCritic(*p) for p in critics], c, torch.device("cpu"), seed=0)
 
 

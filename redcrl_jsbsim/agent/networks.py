@@ -3,10 +3,16 @@
 Every network reads the same left-padded history window that replay sampling and
 acting both build (``obs_hist (B, L, obs_dim)``, ``act_hist (B, L, act_dim)``,
 ``mask (B, L)`` with True = real step), so one code path serves acting and
-learning. The recurrent encoders never let a padded step into the recurrence:
-:class:`MaskedLSTM` realigns each row so that its real steps come first and reads
-the summary at the last real step, which makes the output independent of how
-much padding there is and of what the padding holds (tested).
+learning. The recurrent encoders never let a padded step influence their summary
+(:class:`~redcrl_jsbsim.agent.sequence.MaskedLSTM`), which makes the output
+independent of how much padding there is and of what the padding holds (tested).
+
+Besides ``forward`` on tensors, each network reads a
+:class:`~redcrl_jsbsim.agent.sequence.Window` (``preactivation_on`` /
+``features_on`` + ``q_from``), so the update rule can hand one window to the
+target actor and both target critics and have its LSTM input built once, and
+can evaluate a critic's encoder without autograd where only its head needs a
+gradient (the actor step).
 """
 
 from __future__ import annotations
@@ -17,6 +23,7 @@ import torch
 from torch import nn
 
 from redcrl_jsbsim.agent.config import AgentConfig
+from redcrl_jsbsim.agent.sequence import MaskedLSTM, Window
 
 #: Scale of the uniform init of the last layer (DDPG paper): starts actions near 0
 #: and Q near 0 so early targets are not dominated by random network output.
@@ -37,67 +44,33 @@ def mlp(in_dim: int, hidden: Sequence[int], out_dim: int) -> nn.Sequential:
     return nn.Sequential(*layers)
 
 
-def _gather_time(x: torch.Tensor, index: torch.Tensor) -> torch.Tensor:
-    """x[b, index[b, j], :] for every row b and position j."""
-    return torch.gather(x, 1, index.unsqueeze(-1).expand(-1, -1, x.shape[-1]))
-
-
-class MaskedLSTM(nn.Module):
-    """(Bi-)LSTM over left-padded windows whose padding never enters the recurrence.
-
-    Each direction runs a unidirectional ``nn.LSTM`` on a copy of the window in
-    which the real steps come first (forward: in time order; backward: reversed),
-    so padding can only follow the real steps and never influences them. Cheaper
-    than ``pack_padded_sequence`` on CPU (measured 2-3x) and exact. The summary is
-    the hidden state after the last real step of each direction, as a
-    ``nn.LSTM``'s ``h_n`` would be on the unpadded sequence.
-    """
-
-    def __init__(self, in_dim: int, hidden: int, layers: int = 1, bidirectional: bool = True) -> None:
-        super().__init__()
-        if layers < 1 or hidden < 1:
-            raise ValueError("MaskedLSTM needs hidden >= 1 and layers >= 1")
-        self.hidden = hidden
-        self.bidirectional = bidirectional
-        directions = 2 if bidirectional else 1
-        self.out_dim = hidden * directions
-        widths = [in_dim] + [self.out_dim] * (layers - 1)
-        self.forward_layers = nn.ModuleList(nn.LSTM(w, hidden, batch_first=True) for w in widths)
-        self.backward_layers = (
-            nn.ModuleList(nn.LSTM(w, hidden, batch_first=True) for w in widths) if bidirectional else None
-        )
-
-    def forward(self, x: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
-        """x (B, L, F), mask (B, L) left padding, at least one real step per row -> (B, out_dim)."""
-        length = x.shape[1]
-        real = mask.sum(dim=1).long()
-        pad = length - real
-        steps = torch.arange(length, device=x.device)
-        to_front = (steps.unsqueeze(0) + pad.unsqueeze(1)) % length  # real steps first, in order
-        to_back = (steps.unsqueeze(0) - pad.unsqueeze(1)) % length  # inverse of to_front
-        last = (real - 1).view(-1, 1, 1).expand(-1, 1, self.hidden)
-        summary: list[torch.Tensor] = []
-        for depth, fwd in enumerate(self.forward_layers):
-            fwd_out, _ = fwd(_gather_time(x, to_front))
-            summary = [fwd_out.gather(1, last).squeeze(1)]
-            outputs = [_gather_time(fwd_out, to_back)]
-            if self.backward_layers is not None:
-                # Flipping puts the real steps first in reverse order; padding trails.
-                bwd_out, _ = self.backward_layers[depth](torch.flip(x, dims=[1]))
-                summary.append(bwd_out.gather(1, last).squeeze(1))
-                outputs.append(torch.flip(bwd_out, dims=[1]))
-            x = torch.cat(outputs, dim=-1)
-        return torch.cat(summary, dim=-1)
-
-
 class Actor(nn.Module):
     """pi(h) = tanh(z(h)); the update rule also reads z to keep the actor out of tanh saturation."""
 
-    def preactivation(self, obs_hist: torch.Tensor, act_hist: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
+    def preactivation_on(self, window: Window) -> torch.Tensor:
         raise NotImplementedError
+
+    def preactivation(self, obs_hist: torch.Tensor, act_hist: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
+        return self.preactivation_on(Window(obs_hist, act_hist, mask))
 
     def forward(self, obs_hist: torch.Tensor, act_hist: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
         return torch.tanh(self.preactivation(obs_hist, act_hist, mask))
+
+
+class Critic(nn.Module):
+    """Q(h, a) = q_from(features(h), a): the history's features do not depend on the action; ``head`` reads
+    (features, a)."""
+
+    def features_on(self, window: Window) -> torch.Tensor:
+        raise NotImplementedError
+
+    def q_from(self, features: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
+        return self.head(torch.cat([features, action], dim=-1)).squeeze(-1)
+
+    def forward(
+        self, obs_hist: torch.Tensor, act_hist: torch.Tensor, mask: torch.Tensor, action: torch.Tensor
+    ) -> torch.Tensor:
+        return self.q_from(self.features_on(Window(obs_hist, act_hist, mask)), action)
 
 
 class MLPActor(Actor):
@@ -107,21 +80,22 @@ class MLPActor(Actor):
         super().__init__()
         self.body = mlp(obs_dim, hidden, act_dim)
 
-    def preactivation(self, obs_hist: torch.Tensor, act_hist: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
-        return self.body(obs_hist[:, -1])
+    def preactivation_on(self, window: Window) -> torch.Tensor:
+        return self.body(window.now)
 
 
-class MLPCritic(nn.Module):
+class MLPCritic(Critic):
     """Q(o_t, a_t) on the current observation."""
 
     def __init__(self, obs_dim: int, act_dim: int, hidden: Sequence[int]) -> None:
         super().__init__()
         self.body = mlp(obs_dim + act_dim, hidden, 1)
 
-    def forward(
-        self, obs_hist: torch.Tensor, act_hist: torch.Tensor, mask: torch.Tensor, action: torch.Tensor
-    ) -> torch.Tensor:
-        return self.body(torch.cat([obs_hist[:, -1], action], dim=-1)).squeeze(-1)
+    def features_on(self, window: Window) -> torch.Tensor:
+        return window.now
+
+    def q_from(self, features: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
+        return self.body(torch.cat([features, action], dim=-1)).squeeze(-1)
 
 
 class RecurrentActor(Actor):
@@ -132,11 +106,11 @@ class RecurrentActor(Actor):
         self.encoder = MaskedLSTM(obs_dim + act_dim, lstm_hidden, lstm_layers, bidirectional=False)
         self.head = mlp(self.encoder.out_dim, hidden, act_dim)
 
-    def preactivation(self, obs_hist: torch.Tensor, act_hist: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
-        return self.head(self.encoder(torch.cat([obs_hist, act_hist], dim=-1), mask))
+    def preactivation_on(self, window: Window) -> torch.Tensor:
+        return self.head(self.encoder.summarize(window.lstm_input(0), window))
 
 
-class RecurrentCritic(nn.Module):
+class RecurrentCritic(Critic):
     """Q(h_t, a_t): one-way LSTM summary of the history plus the current action."""
 
     def __init__(self, obs_dim: int, act_dim: int, lstm_hidden: int, lstm_layers: int, hidden: Sequence[int]) -> None:
@@ -144,11 +118,8 @@ class RecurrentCritic(nn.Module):
         self.encoder = MaskedLSTM(obs_dim + act_dim, lstm_hidden, lstm_layers, bidirectional=False)
         self.head = mlp(self.encoder.out_dim + act_dim, hidden, 1)
 
-    def forward(
-        self, obs_hist: torch.Tensor, act_hist: torch.Tensor, mask: torch.Tensor, action: torch.Tensor
-    ) -> torch.Tensor:
-        summary = self.encoder(torch.cat([obs_hist, act_hist], dim=-1), mask)
-        return self.head(torch.cat([summary, action], dim=-1)).squeeze(-1)
+    def features_on(self, window: Window) -> torch.Tensor:
+        return self.encoder.summarize(window.lstm_input(0), window)
 
 
 class BLPNInput(nn.Module):
@@ -168,10 +139,9 @@ class BLPNInput(nn.Module):
         self.own_state = nn.Sequential(nn.Linear(o1_dim, o1_hidden), nn.ReLU())
         self.out_dim = self.sequence.out_dim + o1_hidden
 
-    def forward(self, obs_hist: torch.Tensor, act_hist: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
-        o2_hist = obs_hist[..., self.o1_dim :]
-        seq = self.sequence(torch.cat([o2_hist, act_hist], dim=-1), mask)
-        return torch.cat([seq, self.own_state(obs_hist[:, -1, : self.o1_dim])], dim=-1)
+    def forward(self, window: Window) -> torch.Tensor:
+        seq = self.sequence.summarize(window.lstm_input(self.o1_dim), window)
+        return torch.cat([seq, self.own_state(window.now[:, : self.o1_dim])], dim=-1)
 
 
 class BLPNActor(Actor):
@@ -184,11 +154,11 @@ class BLPNActor(Actor):
         self.inputs = BLPNInput(obs_dim, act_dim, o1_dim, o1_hidden, lstm_hidden, lstm_layers)
         self.head = mlp(self.inputs.out_dim, hidden, act_dim)
 
-    def preactivation(self, obs_hist: torch.Tensor, act_hist: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
-        return self.head(self.inputs(obs_hist, act_hist, mask))
+    def preactivation_on(self, window: Window) -> torch.Tensor:
+        return self.head(self.inputs(window))
 
 
-class BLPNCritic(nn.Module):
+class BLPNCritic(Critic):
     """BLPN critic: the actor's input block plus the current action -> FC middle -> scalar Q."""
 
     def __init__(
@@ -198,11 +168,8 @@ class BLPNCritic(nn.Module):
         self.inputs = BLPNInput(obs_dim, act_dim, o1_dim, o1_hidden, lstm_hidden, lstm_layers)
         self.head = mlp(self.inputs.out_dim + act_dim, hidden, 1)
 
-    def forward(
-        self, obs_hist: torch.Tensor, act_hist: torch.Tensor, mask: torch.Tensor, action: torch.Tensor
-    ) -> torch.Tensor:
-        features = self.inputs(obs_hist, act_hist, mask)
-        return self.head(torch.cat([features, action], dim=-1)).squeeze(-1)
+    def features_on(self, window: Window) -> torch.Tensor:
+        return self.inputs(window)
 
 
 def build_actor(config: AgentConfig, obs_dim: int, act_dim: int) -> Actor:
@@ -215,7 +182,7 @@ def build_actor(config: AgentConfig, obs_dim: int, act_dim: int) -> Actor:
                      config.actor_lstm_layers, config.hidden)
 
 
-def build_critic(config: AgentConfig, obs_dim: int, act_dim: int) -> nn.Module:
+def build_critic(config: AgentConfig, obs_dim: int, act_dim: int) -> Critic:
     """One critic of the kind ``config.network`` names (TD3 builds two)."""
     if config.network == "mlp":
         return MLPCritic(obs_dim, act_dim, config.hidden)

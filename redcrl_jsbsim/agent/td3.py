@@ -8,6 +8,15 @@ critic loss, actor updated by the deterministic policy gradient every
 returns |TD| per sampled transition so a prioritized or MFTE buffer can re-score
 them, and :meth:`TD3.td_errors` gives the same figure for any batch without
 touching the networks (MFTE's periodic re-scoring of the whole buffer).
+
+Work shared between networks is done once: the target actor and the target
+critics read one :class:`~redcrl_jsbsim.agent.sequence.Window` of the next
+histories, the critics one of the sampled histories (the LSTM input and its
+padding channel are built once per window), and the actor step evaluates
+critic 1's history features without autograd (they do not depend on the
+action, so only its head carries the gradient to the actor). Adam runs fused
+(one kernel over all parameters) and an update reads its results back to the
+host once, at its end.
 """
 
 from __future__ import annotations
@@ -22,6 +31,8 @@ import torch.nn.functional as F
 from torch import nn
 
 from redcrl_jsbsim.agent.config import AgentConfig
+from redcrl_jsbsim.agent.networks import Actor, Critic
+from redcrl_jsbsim.agent.sequence import Window
 
 
 class TensorBatch(NamedTuple):
@@ -94,18 +105,29 @@ def soft_update(target: list[torch.Tensor], source: list[torch.Tensor], tau: flo
         torch._foreach_lerp_(target, source, tau)
 
 
+#: fused: one kernel over every parameter (CPU and CUDA); measured 3.3x faster than foreach on the BLPN
+#: critics' step here (0.19 against 0.64 ms), which itself was ~3x faster than a loop per tensor.
+_IMPLEMENTATION = {"fused": True, "foreach": None}
+
+
 def _optimizer(params: list[nn.Parameter], lr: float, config: AgentConfig) -> torch.optim.Optimizer:
-    # foreach: one fused kernel per step instead of a Python loop per tensor (measured ~3x faster on CPU here)
     if config.optimizer == "adamw":
         return torch.optim.AdamW(params, lr=lr, weight_decay=config.weight_decay, amsgrad=config.amsgrad,
-                                 foreach=True)
-    return torch.optim.Adam(params, lr=lr, amsgrad=config.amsgrad, foreach=True)
+                                 **_IMPLEMENTATION)
+    return torch.optim.Adam(params, lr=lr, amsgrad=config.amsgrad, **_IMPLEMENTATION)
+
+
+def _load_optimizer(optimizer: torch.optim.Optimizer, state: dict[str, Any]) -> None:
+    """Load moments and steps; keep this code's kernel choice (checkpoints before issue 9 name foreach)."""
+    optimizer.load_state_dict(state)
+    for group in optimizer.param_groups:
+        group.update(_IMPLEMENTATION)
 
 
 class TD3:
     """Actor, ``n_critics`` critics, their targets and optimisers, and the update step."""
 
-    def __init__(self, actor: nn.Module, critics: Sequence[nn.Module], config: AgentConfig,
+    def __init__(self, actor: Actor, critics: Sequence[Critic], config: AgentConfig,
                  device: torch.device, seed: int) -> None:
         if config.gamma is None:
             raise ValueError("config.gamma is None: resolve it (the scenario's reward.gamma) before building TD3")
@@ -132,22 +154,26 @@ class TD3:
     @torch.no_grad()
     def target(self, b: TensorBatch) -> torch.Tensor:
         """TD target y for a batch (draws target smoothing noise from the learner's generator)."""
-        next_action = smoothed_action(self.actor_target(b.next_obs_hist, b.next_act_hist, b.next_mask),
+        window = Window(b.next_obs_hist, b.next_act_hist, b.next_mask)
+        next_action = smoothed_action(torch.tanh(self.actor_target.preactivation_on(window)),
                                       self.config.target_noise, self.config.target_noise_clip, self.generator)
-        next_q = [c(b.next_obs_hist, b.next_act_hist, b.next_mask, next_action) for c in self.critics_target]
-        return td_target(b.reward, b.terminated, next_q, self._discount(b))
+        return self._bootstrap(b, window, next_action)
 
-    def _discount(self, b: TensorBatch) -> torch.Tensor:
-        return torch.pow(self.config.gamma, b.n_steps)  # type: ignore[arg-type]
+    def _bootstrap(self, b: TensorBatch, window: Window, next_action: torch.Tensor) -> torch.Tensor:
+        next_q = [c.q_from(c.features_on(window), next_action) for c in self.critics_target]
+        discount = torch.pow(self.config.gamma, b.n_steps)  # type: ignore[arg-type]
+        return td_target(b.reward, b.terminated, next_q, discount)
+
+    def _q(self, window: Window, action: torch.Tensor) -> list[torch.Tensor]:
+        return [c.q_from(c.features_on(window), action) for c in self.critics]
 
     @torch.no_grad()
     def td_errors(self, batch: Any) -> np.ndarray:
         """|TD| under the current networks without smoothing noise: re-scores stored transitions, no side effects."""
         b = to_tensors(batch, self.device)
-        next_action = self.actor_target(b.next_obs_hist, b.next_act_hist, b.next_mask)
-        next_q = [c(b.next_obs_hist, b.next_act_hist, b.next_mask, next_action) for c in self.critics_target]
-        y = td_target(b.reward, b.terminated, next_q, self._discount(b))
-        q = [c(b.obs_hist, b.act_hist, b.mask, b.action) for c in self.critics]
+        window = Window(b.next_obs_hist, b.next_act_hist, b.next_mask)
+        y = self._bootstrap(b, window, torch.tanh(self.actor_target.preactivation_on(window)))
+        q = self._q(Window(b.obs_hist, b.act_hist, b.mask), b.action)
         return torch.stack([(qi - y).abs() for qi in q]).mean(0).cpu().numpy()
 
     # -- the update ---------------------------------------------------------------
@@ -155,7 +181,8 @@ class TD3:
         """One critic step, and every ``policy_delay``-th call an actor step and soft target update."""
         b = to_tensors(batch, self.device)
         y = self.target(b)
-        q = [c(b.obs_hist, b.act_hist, b.mask, b.action) for c in self.critics]
+        window = Window(b.obs_hist, b.act_hist, b.mask)
+        q = self._q(window, b.action)
         errors = [qi - y for qi in q]
         if self.config.loss == "huber":
             per_sample = sum(F.huber_loss(qi, y, reduction="none") for qi in q)
@@ -168,34 +195,33 @@ class TD3:
         self.critic_optimizer.step()
         self.updates += 1
 
-        actor_loss = None
+        scalars = [critic_loss.detach(), q[0].detach().mean()]
         if self.updates % self.config.policy_delay == 0:
-            actor_loss = self._actor_step(b)
+            scalars.append(self._actor_step(window))
             soft_update(self._target_params, self._online_params, self.config.tau)
         td_abs = torch.stack([e.detach().abs() for e in errors]).mean(0)
-        return UpdateResult(td_abs.cpu().numpy(), float(critic_loss.detach()), actor_loss,
-                            float(q[0].detach().mean()))
+        host = torch.cat([td_abs, torch.stack(scalars)]).cpu().numpy()  # the update's one read-back
+        n = td_abs.shape[0]
+        actor_loss = float(host[n + 2]) if len(scalars) == 3 else None
+        return UpdateResult(host[:n], float(host[n]), actor_loss, float(host[n + 1]))
 
-    def _actor_step(self, b: TensorBatch) -> float:
+    def _actor_step(self, window: Window) -> torch.Tensor:
         """Deterministic policy gradient through the history (RDPG form): maximise Q_1(h, pi(h)).
 
         ``preact_penalty`` * mean(z^2) on the pre-tanh output z: once tanh saturates its gradient vanishes and
         the actor can stick at a bound for good (seen here: a BLPN actor pinned at n_z = +1, circling until
         the time limit); the penalty's gradient does not vanish and pulls z back.
         """
-        if hasattr(self.actor, "preactivation"):
-            z = self.actor.preactivation(b.obs_hist, b.act_hist, b.mask)
-            action = torch.tanh(z)
-            penalty = self.config.preact_penalty * z.pow(2).mean()
-        else:  # any module with the actor signature (tests use hand-set ones)
-            action = self.actor(b.obs_hist, b.act_hist, b.mask)
-            penalty = 0.0
-        loss = -self.critics[0](b.obs_hist, b.act_hist, b.mask, action).mean() + penalty
+        z = self.actor.preactivation_on(window)
+        critic = self.critics[0]
+        with torch.no_grad():  # Q_1's history features do not depend on the action: no gradient reaches them
+            features = critic.features_on(window)
+        loss = -critic.q_from(features, torch.tanh(z)).mean() + self.config.preact_penalty * z.pow(2).mean()
         self.actor_optimizer.zero_grad(set_to_none=True)
         loss.backward(inputs=self._actor_params)
         self._clip(self._actor_params)
         self.actor_optimizer.step()
-        return float(loss.detach())
+        return loss.detach()
 
     def _clip(self, params: list[nn.Parameter]) -> None:
         if self.config.grad_clip_value > 0:
@@ -218,8 +244,8 @@ class TD3:
         self.critics.load_state_dict(state["critics"])
         self.actor_target.load_state_dict(state["actor_target"])
         self.critics_target.load_state_dict(state["critics_target"])
-        self.actor_optimizer.load_state_dict(state["actor_optimizer"])
-        self.critic_optimizer.load_state_dict(state["critic_optimizer"])
+        _load_optimizer(self.actor_optimizer, state["actor_optimizer"])
+        _load_optimizer(self.critic_optimizer, state["critic_optimizer"])
         self.updates = int(state["updates"])
         if state["generator_device"] == self.device.type:
             self.generator.set_state(state["generator"])
