@@ -39,3 +39,14 @@ def test_training_on_ray_actors_finishes_episodes_and_writes_a_checkpoint(local_
     state = load_checkpoint(run)
     assert state["progress"]["episode"] == 4 and state["progress"]["worker_starts"] == 2
     assert ray.is_initialized()  # a session it joined is left to its owner
+
+
+def test_a_sweep_with_ray_workers_joins_the_one_session(local_ray, tmp_path: Path,
+                                                        capsys: pytest.CaptureFixture[str]) -> None:
+    from redcrl_jsbsim.commands import sweep
+
+    out = tmp_path / "compare"
+    assert sweep.main(["--algos", "td3", "--seeds", "0", "--scenario", str(TINY), "--episodes", "2", "--out", str(out),
+                       "--workers", "1", "--backend", "ray", *set_flags(SMALL)]) == 0
+    assert load_checkpoint(out / "td3_seed0")["progress"]["worker_starts"] == 1
+    assert ray.is_initialized() and "wrote" in capsys.readouterr().out

@@ -36,7 +36,9 @@ def test_a_sweep_resumes_skips_and_writes_the_comparison(tmp_path: Path, capsys:
 
 
 @pytest.mark.parametrize("extra, field", [(["--seeds", "a..b"], "--seeds"), (["--set", "batch_size=0"], "batch_size"),
-                                          (["--scenario", "no_such_scenario"], "scenario")])
+                                          (["--scenario", "no_such_scenario"], "scenario"),
+                                          (["--backend", "ray"], "--workers"),
+                                          (["--ray-address", "127.0.0.1:1"], "--ray-address")])
 def test_bad_sweep_input_exits_2_before_any_run(tmp_path: Path, capsys: pytest.CaptureFixture[str],
                                                 extra: list[str], field: str) -> None:
     argv = ["--algos", "td3", "--scenario", str(TINY), "--out", str(tmp_path / "out"), *extra]

@@ -28,6 +28,11 @@ def add_rollout_arguments(parser: argparse.ArgumentParser) -> None:
                              f"of each worker, in RUN_DIR/{RECORDINGS_DIR}/worker<N>/")
     parser.add_argument("--mavlink", metavar="ENDPOINT",
                         help="stream training live to a ground station, e.g. udpout:127.0.0.1:14550")
+    add_worker_arguments(parser)
+
+
+def add_worker_arguments(parser: argparse.ArgumentParser) -> None:
+    """--workers, --backend, --ray-address (train.py and the sweep)."""
     parser.add_argument("--workers", type=non_negative_int, default=0, metavar="N",
                         help="rollout workers playing whole episodes while the learner trains (default: 0 = in "
                              "this process, bit for bit reproducible); weights go out every sync_every updates")
@@ -39,9 +44,18 @@ def add_rollout_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def check_rollout_arguments(args: argparse.Namespace) -> None:
-    """ConfigError for a bad value, before the run directory exists; joins the Ray cluster of --ray-address."""
+    """ConfigError for a bad value, before the run directory exists."""
     if args.workers and args.mavlink is not None:
         raise ConfigError(None, "--mavlink", "--workers 0: one live link shows one episode at a time")
+    check_worker_arguments(args)
+    if args.mavlink is not None:
+        from redcrl_jsbsim.export.mavlink_transport import parse_endpoint
+
+        parse_endpoint(args.mavlink)
+
+
+def check_worker_arguments(args: argparse.Namespace) -> None:
+    """ConfigError for a bad --workers / --backend / --ray-address combination (the address's form only)."""
     if args.backend == "ray":
         from redcrl_jsbsim.runner import ray_pool
 
@@ -50,10 +64,6 @@ def check_rollout_arguments(args: argparse.Namespace) -> None:
         ray_pool.check_address(args.ray_address)
     elif args.ray_address is not None:
         raise ConfigError(None, "--ray-address", "given with --backend ray only")
-    if args.mavlink is not None:
-        from redcrl_jsbsim.export.mavlink_transport import parse_endpoint
-
-        parse_endpoint(args.mavlink)
 
 
 def attach_observers(trainer: Trainer, run_dir: RunDir, args: argparse.Namespace) -> None:

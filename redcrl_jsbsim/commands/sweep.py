@@ -26,12 +26,16 @@ from redcrl_jsbsim.agent.checkpoint import load_checkpoint
 from redcrl_jsbsim.agent.config import apply_overrides
 from redcrl_jsbsim.agent.presets import PRESETS, make_config
 from redcrl_jsbsim.cli import add_version, non_negative_int, positive_float, positive_int
+from redcrl_jsbsim.commands.rollout_options import add_worker_arguments, backend_session, check_worker_arguments
 from redcrl_jsbsim.commands.train import parse_set
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.runner.comparison import write_comparison
 from redcrl_jsbsim.runner.run_dir import RunDir
 from redcrl_jsbsim.scenario import load_scenario
 from redcrl_jsbsim.validate import MAX_SEED
+
+
+CORES = len(os.sched_getaffinity(0))
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -43,13 +47,15 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--episodes", type=positive_int, default=300, help="episodes per run (default: 300)")
     parser.add_argument("--max-minutes", type=positive_float, metavar="M", help="wall-time budget per run")
     parser.add_argument("--out", type=Path, required=True, help="directory of the runs and the tables")
-    parser.add_argument("--parallel", type=positive_int, default=len(os.sched_getaffinity(0)), metavar="N",
-                        help="runs at once (default: the cores this process may use, %(default)s)")
+    parser.add_argument("--parallel", type=positive_int, metavar="N",
+                        help=f"runs at once (default: the {CORES} cores this process may use, divided by 1 + "
+                             "--workers with local workers)")
     parser.add_argument("--test-episodes", type=non_negative_int, default=0, metavar="N",
                         help="test each checkpoint on N episodes for Table 3 (default: 0)")
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
                         help="hyper-parameter override for every run (repeatable)")
     parser.add_argument("--device", choices=("auto", "cpu", "cuda"), default="cpu")
+    add_worker_arguments(parser)  # passed on to every run; with Ray all runs share one session
     return add_version(parser)
 
 
@@ -68,6 +74,10 @@ def train_command(args: argparse.Namespace, algo: str, seed: int, path: Path, st
     if args.max_minutes is not None:
         budget += ["--max-minutes", str(args.max_minutes)]
     command = [sys.executable, "-m", "redcrl_jsbsim.commands.train"]
+    if args.workers:
+        budget += ["--workers", str(args.workers), "--backend", args.backend]
+    if args.ray_address:
+        budget += ["--ray-address", args.ray_address]
     if status == "interrupted":
         return [*command, "--resume", str(path), *budget]
     sets = [flag for item in args.overrides for flag in ("--set", item)]
@@ -129,7 +139,8 @@ def parse_seeds(text: str) -> list[int]:
 
 
 def check(args: argparse.Namespace) -> list[int]:
-    """The seeds; ConfigError for a bad scenario, seed range or override, before any run starts."""
+    """The seeds; ConfigError for a bad scenario, seed range, override or worker flag, before any run starts."""
+    check_worker_arguments(args)
     seeds = parse_seeds(args.seeds)
     load_scenario(args.scenario)
     for algo in args.algos:
@@ -141,33 +152,46 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         seeds = check(args)
-        args.out.mkdir(parents=True, exist_ok=True)
-        jobs = []
-        for algo in args.algos:
-            for seed in seeds:
-                path = args.out / f"{algo}_seed{seed}"
-                status = run_status(path, args.episodes, args.max_minutes)
-                print(f"{path.name}: {status}{' (skipped)' if status == 'finished' else ''}")
-                if status == "new" and path.exists():
-                    shutil.rmtree(path)  # started, but never reached a checkpoint: nothing to resume
-                if status != "finished":
-                    jobs.append((path.name, train_command(args, algo, seed, path, status)))
-        failed = run_all(jobs, args.parallel, args.out)
-        if failed:
-            print(f"error: {', '.join(failed)}: runs that failed (see their .log files)", file=sys.stderr)
-            return 1
-        runs = [args.out / f"{algo}_seed{seed}" for algo in args.algos for seed in seeds]
-        text, md, png = write_comparison(runs, args.out, args.test_episodes, resolve_device(args.device),
-                                         progress=False)
+        with backend_session(args):
+            if args.backend == "ray" and args.ray_address is None:
+                from redcrl_jsbsim.runner.ray_pool import session_address
+
+                args.ray_address = session_address()  # every run joins the one local session
+            if args.parallel is None:
+                args.parallel = max(1, CORES // (1 + args.workers)) if args.backend == "process" else CORES
+            text = sweep(args, seeds)
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"interrupted; run the same command again to resume the sweep in {args.out}", file=sys.stderr)
         return 130
+    if text is None:
+        return 1
     print(text)
-    print(f"wrote {md} and {png}")
     return 0
+
+
+def sweep(args: argparse.Namespace, seeds: list[int]) -> str | None:
+    """Run what is left of the sweep; the comparison's text, None when a run failed."""
+    args.out.mkdir(parents=True, exist_ok=True)
+    jobs = []
+    for algo in args.algos:
+        for seed in seeds:
+            path = args.out / f"{algo}_seed{seed}"
+            status = run_status(path, args.episodes, args.max_minutes)
+            print(f"{path.name}: {status}{' (skipped)' if status == 'finished' else ''}")
+            if status == "new" and path.exists():
+                shutil.rmtree(path)  # started, but never reached a checkpoint: nothing to resume
+            if status != "finished":
+                jobs.append((path.name, train_command(args, algo, seed, path, status)))
+    failed = run_all(jobs, args.parallel, args.out)
+    if failed:
+        print(f"error: {', '.join(failed)}: runs that failed (see their .log files)", file=sys.stderr)
+        return None
+    runs = [args.out / f"{algo}_seed{seed}" for algo in args.algos for seed in seeds]
+    text, md, png = write_comparison(runs, args.out, args.test_episodes, resolve_device(args.device), progress=False)
+    return f"{text}\nwrote {md} and {png}"
 
 
 if __name__ == "__main__":

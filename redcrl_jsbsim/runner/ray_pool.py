@@ -21,7 +21,7 @@ from redcrl_jsbsim.runner.workers import EpisodeData, RolloutWorker, WorkerSpec,
 
 ADDRESS = re.compile(r"^(auto|(ray://)?[A-Za-z0-9_.\-]+:\d{1,5})$")
 PACKAGE_PARENT = str(Path(__file__).resolve().parents[2])
-"""On sys.path of the local actors, so they import this checkout of the package."""
+"""First on the actors' PYTHONPATH, so they import this checkout of the package where the path exists."""
 
 
 def _ray() -> Any:
@@ -60,13 +60,18 @@ def connect(address: str | None = None, num_cpus: int | None = None) -> bool:
     local = address is None
     if address not in (None, "auto"):
         _probe(address)
-    try:
+    try:  # the actors import this package first from where it is here (a checkout), else as installed there
         ray.init(address=address, num_cpus=(num_cpus or os.cpu_count()) if local else None,
                  include_dashboard=False, logging_level=logging.WARNING, log_to_driver=False,
-                 runtime_env={"env_vars": {"PYTHONPATH": PACKAGE_PARENT}} if local else None)
+                 runtime_env={"env_vars": {"PYTHONPATH": f"{PACKAGE_PARENT}{os.pathsep}${{PYTHONPATH}}"}})
     except (ConnectionError, ValueError, RuntimeError, TimeoutError) as exc:
         raise ConfigError(None, "--ray-address", f"a reachable Ray cluster ({type(exc).__name__}: {exc})") from None
     return True
+
+
+def session_address() -> str:
+    """HOST:PORT of the running session, for other processes to join it (``--ray-address``)."""
+    return _ray().get_runtime_context().gcs_address
 
 
 def shutdown() -> None:
