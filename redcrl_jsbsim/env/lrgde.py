@@ -12,6 +12,7 @@ from gymnasium import spaces
 from gymnasium.error import ClosedEnvironmentError
 
 from redcrl_jsbsim.env.observation import ObservationScale
+from redcrl_jsbsim.env.options import action_value, check_reset_options
 from redcrl_jsbsim.env.reward import EventInputs, PotentialScale, RewardModel, closeness, potential
 from redcrl_jsbsim.env.sensing import FRONT, LEFT, RIGHT, Sensor, SensorReading, relative_bearing
 from redcrl_jsbsim.env.sensor_errors import Sensed, SensorErrorModel
@@ -21,12 +22,9 @@ from redcrl_jsbsim.env.weather import draw_atmosphere
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.flight import STILL_AIR, FlightCore, FlightStatus, InitialConditions, OwnshipState
 from redcrl_jsbsim.scenario import Scenario, check_aircraft_fit, load_scenario
-from redcrl_jsbsim.scenario.schema import MAX_DISTANCE_M, MAX_THREATS
 from redcrl_jsbsim.world import LocalFrame, World, draw_layout
 
 DEFAULT_SCENARIO = "lrgde_default"
-RESET_OPTIONS = ("scenario", "n_threats", "r_det_m", "aircraft")
-_OPTIONS_SOURCE = "reset options"
 _DIVERGED, _OUT_OF_ENVELOPE = FlightStatus.DIVERGED, FlightStatus.OUT_OF_ENVELOPE
 
 
@@ -153,29 +151,10 @@ class LRGDEEnv(gym.Env[np.ndarray, np.ndarray]):
 
     def _parse_options(self, options: dict[str, Any] | None) -> tuple[int | None, float | None]:
         """Check every option first, then reconfigure: a bad option changes nothing."""
-        if options is not None and not isinstance(options, dict):
-            raise ConfigError(_OPTIONS_SOURCE, None, f"a dict of options (or None), got {type(options).__name__}")
-        options = dict(options or {})
-        unknown = sorted(set(options) - set(RESET_OPTIONS))
-        if unknown:
-            raise ConfigError(_OPTIONS_SOURCE, unknown[0], f"one of {', '.join(RESET_OPTIONS)}; unknown option")
-        n_threats = options.get("n_threats")
-        if n_threats is not None and (isinstance(n_threats, bool) or not isinstance(n_threats, (int, np.integer))
-                                      or not 0 <= n_threats <= MAX_THREATS):
-            raise ConfigError(_OPTIONS_SOURCE, "n_threats", f"an integer 0..{MAX_THREATS}, got {n_threats!r}")
-        r_det = options.get("r_det_m")
-        if r_det is not None and (isinstance(r_det, bool) or not isinstance(r_det, (int, float, np.floating, np.integer))
-                                  or not 0.0 < float(r_det) <= MAX_DISTANCE_M):
-            raise ConfigError(_OPTIONS_SOURCE, "r_det_m", f"a distance in (0, {MAX_DISTANCE_M:g}] m, got {r_det!r}")
-        scenario = options.get("scenario")
-        if scenario is not None and not isinstance(scenario, (str, Path, Scenario)):
-            raise ConfigError(_OPTIONS_SOURCE, "scenario", f"a scenario file, name or Scenario, got {scenario!r}")
-        if options.get("aircraft") is not None and not isinstance(options["aircraft"], str):
-            raise ConfigError(_OPTIONS_SOURCE, "aircraft", f"an aircraft name, got {options['aircraft']!r}")
-        if options.get("scenario") is not None or options.get("aircraft") is not None:
-            scenario = options.get("scenario") or self._scenario
-            self._configure(scenario, options.get("aircraft") or self._aircraft_override)
-        return (None if n_threats is None else int(n_threats)), (None if r_det is None else float(r_det))
+        n_threats, r_det, scenario, aircraft = check_reset_options(options)
+        if scenario is not None or aircraft is not None:
+            self._configure(scenario or self._scenario, aircraft or self._aircraft_override)
+        return n_threats, r_det
 
     # -- episode ------------------------------------------------------------------------------
 
@@ -213,7 +192,7 @@ class LRGDEEnv(gym.Env[np.ndarray, np.ndarray]):
         return obs, info
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
-        a = _action_value(action)
+        a = action_value(action)
         self._check_open()
         if self._world is None:
             raise RuntimeError("LRGDEEnv.step() before reset()")
@@ -312,15 +291,3 @@ class LRGDEEnv(gym.Env[np.ndarray, np.ndarray]):
             self._core.close()
             self._core = None
 
-
-def _action_value(action: Any) -> float:
-    """The one n_z value of an action: a real (int or float) array-like of shape (1,), finite; ValueError else."""
-    array = action if isinstance(action, np.ndarray) else np.asarray(action)
-    if array.shape != (1,) or array.dtype.kind not in "fiu":
-        kind = "strings" if array.dtype.kind in "USO" else array.dtype.name
-        raise ValueError(f"action must be a real array of shape (1,) (the action space), got {kind} of shape "
-                         f"{array.shape}: {action!r}"[:200])
-    value = float(array[0])
-    if not math.isfinite(value):
-        raise ValueError(f"action must be finite, got {value}")
-    return value
