@@ -5,7 +5,8 @@
 
 Collection: N workers (learner idle) play whole lrgde_quick episodes with the REDCRL acting policy and
 exploration; env steps per second over the measured window (each worker's first episode, which includes its
-start, is not counted). ``scaling`` = 2 workers / 1 worker (target >= 1.8 on 2 cores).
+start, is not counted), in alternating 1-worker / 2-worker rounds. ``scaling`` = 2 workers / 1 worker, the
+median of the per-round ratios (target >= 1.8 on 2 cores).
 
 Learner: TD3 updates/s of the redcrl preset from a filled replay with no worker, then with 1 worker
 collecting (its episodes are received and dropped). ``learner kept`` = with / without (target >= 0.9).
@@ -17,6 +18,7 @@ from __future__ import annotations
 import argparse
 import os
 import platform
+import statistics
 import time
 from typing import Any
 
@@ -75,7 +77,7 @@ def fill_replay(trainer: Trainer, episodes: int) -> None:
         trainer.run_episode()
 
 
-def bench(backend: str, seconds: float) -> None:
+def bench(backend: str, seconds: float, rounds: int) -> None:
     if backend == "ray":
         from redcrl_jsbsim.runner.ray_pool import RayPool, connect, shutdown
 
@@ -85,10 +87,18 @@ def bench(backend: str, seconds: float) -> None:
         make_pool = ProcessPool
     trainer = make_trainer()
     try:
-        one = collect_rate(trainer, 1, make_pool, seconds)
-        two = collect_rate(trainer, 2, make_pool, seconds)
-        print(f"[{backend}] env steps/s collected: 1 worker {one:.0f}, 2 workers {two:.0f}")
-        print(f"[{backend}] scaling: {two / one:.2f} (target >= {SCALING_TARGET})")
+        # Alternating rounds: this machine's single-core speed drifts by +-10 % from one window to the next
+        # (a plain JSBSim loop: 5,750 and 6,670 decisions/s a minute apart), more than the effect measured.
+        ones, twos = [], []
+        for _ in range(rounds):
+            ones.append(collect_rate(trainer, 1, make_pool, seconds))
+            twos.append(collect_rate(trainer, 2, make_pool, seconds))
+        one, two = statistics.median(ones), statistics.median(twos)
+        per_round = ", ".join(f"{b / a:.2f}" for a, b in zip(ones, twos))
+        print(f"[{backend}] env steps/s collected (median of {rounds} alternating rounds): 1 worker {one:.0f}, "
+              f"2 workers {two:.0f}")
+        print(f"[{backend}] scaling: {statistics.median(b / a for a, b in zip(ones, twos)):.2f} "
+              f"(median of per-round ratios {per_round}; target >= {SCALING_TARGET})")
         fill_replay(trainer, 3)
         alone = update_rate(trainer, seconds)
         shared = update_rate_with_worker(trainer, make_pool, seconds)
@@ -103,11 +113,12 @@ def bench(backend: str, seconds: float) -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--backend", choices=("process", "ray", "both"), default="both")
-    parser.add_argument("--seconds", type=float, default=15.0, help="length of each measured window")
+    parser.add_argument("--seconds", type=float, default=8.0, help="length of each measured window")
+    parser.add_argument("--rounds", type=int, default=5, help="alternating 1-worker / 2-worker collection rounds")
     args = parser.parse_args()
     print(f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores, torch {torch.__version__}")
     for backend in ("process", "ray") if args.backend == "both" else (args.backend,):
-        bench(backend, args.seconds)
+        bench(backend, args.seconds, args.rounds)
 
 
 if __name__ == "__main__":

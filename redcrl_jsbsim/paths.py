@@ -1,8 +1,8 @@
-"""Where the project's data folders live: aircraft/, scenarios/ and configs/.
+"""Where the project's data folders live: aircraft/, scenarios/, configs/ and policies/.
 
 Lookup order for each folder: an explicit path (a function argument or a file
 path on the command line) wins, then the environment variable
-(``REDCRL_AIRCRAFT_DIR``, ``REDCRL_SCENARIOS_DIR``, ``REDCRL_CONFIGS_DIR``),
+(``REDCRL_AIRCRAFT_DIR``, ``REDCRL_SCENARIOS_DIR``, ``REDCRL_CONFIGS_DIR``, ``REDCRL_POLICIES_DIR``),
 then the data installed with the package (``redcrl_jsbsim/data/<folder>``,
 put there by setup.py when a wheel is built), then the checkout's top-level
 folder (editable install or running from the repository). The folders are
@@ -23,7 +23,8 @@ PROJECT_ROOT = PACKAGE_DIR.parent
 INSTALLED_DATA = PACKAGE_DIR / "data"
 IN_CHECKOUT = (PROJECT_ROOT / "pyproject.toml").is_file()
 
-_ENV_VARS = {"aircraft": "REDCRL_AIRCRAFT_DIR", "scenarios": "REDCRL_SCENARIOS_DIR", "configs": "REDCRL_CONFIGS_DIR"}
+_ENV_VARS = {"aircraft": "REDCRL_AIRCRAFT_DIR", "scenarios": "REDCRL_SCENARIOS_DIR", "configs": "REDCRL_CONFIGS_DIR",
+             "policies": "REDCRL_POLICIES_DIR"}
 
 
 def data_dir(name: str) -> Path:
@@ -38,6 +39,8 @@ def data_dir(name: str) -> Path:
 AIRCRAFT_DIR = data_dir("aircraft")
 SCENARIOS_DIR = data_dir("scenarios")
 CONFIGS_DIR = data_dir("configs")
+POLICIES_DIR = data_dir("policies")
+"""The shipped trained policies (policies/*.pt, model cards in policies/README.md)."""
 RUNS_DIR = PROJECT_ROOT / "runs" if IN_CHECKOUT else Path("runs")
 """Default parent of run directories: the checkout's runs/, or runs/ in the current directory once installed."""
 

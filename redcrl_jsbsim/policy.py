@@ -38,7 +38,7 @@ def policy_state(checkpoint: str | Path) -> dict[str, Any]:
     if "scenario" not in run or "seed" not in run:
         raise ConfigError(checkpoint, "run", "the scenario and seed of the run (a checkpoint written by train.py)")
     scenario = load_scenario(run["scenario"])
-    card = {"algo": state["algo"], "scenario": scenario.name, "scenario_source": str(run["scenario"]),
+    card = {"algo": state["algo"], "scenario": scenario.name, "scenario_sha256": run.get("scenario_sha256") or scenario.content_sha256(),
             "aircraft": scenario.aircraft, "seed": int(run["seed"]), "episodes": int(progress.get("episode", 0)),
             "env_steps": int(progress.get("env_steps", 0)), "wall_s": float(progress.get("wall_s", 0.0)),
             "updates": int(state["agent"]["learner"]["updates"])}

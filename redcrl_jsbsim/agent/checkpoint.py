@@ -18,6 +18,7 @@ import numpy as np
 import torch
 
 from redcrl_jsbsim.errors import ConfigError
+from redcrl_jsbsim.paths import POLICIES_DIR
 
 FORMAT = "redcrl_jsbsim.checkpoint"
 POLICY_FORMAT = "redcrl_jsbsim.policy"
@@ -59,8 +60,11 @@ def checkpoint_path(run_dir: str | Path) -> Path:
 
 
 def resolve(path: str | Path) -> Path:
-    """Accept a run directory, its ``ckpt`` directory or the file itself; a directory maps to its checkpoint file."""
+    """Accept a run directory, its ``ckpt`` directory or the file itself; a directory maps to its checkpoint file.
+    A bare name that is no file here, such as ``redcrl_lrgde_quick``, is a shipped policy (``POLICIES_DIR``)."""
     path = Path(path)
+    if not path.exists() and len(path.parts) == 1 and not path.suffix:
+        return POLICIES_DIR / f"{path.name}.pt"
     if not path.is_dir():
         return path
     if (path / CHECKPOINT_FILE).is_file():

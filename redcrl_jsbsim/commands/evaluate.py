@@ -49,7 +49,8 @@ def build_parser() -> argparse.ArgumentParser:
                         help="which policy acts: scripted guidance, pursuit (the scripted law without threat avoidance), "
                              "random, or a checkpoint (default: checkpoint with --checkpoint, else scripted)")
     parser.add_argument("--checkpoint", metavar="PATH", default=None,
-                        help="trained agent: a run directory, RUN_DIR/ckpt or a .pt file (implies --policy checkpoint)")
+                        help="trained agent: a run directory, RUN_DIR/ckpt, a .pt file or a shipped policy by name, e.g. "
+                             "redcrl_lrgde_quick (implies --policy checkpoint)")
     parser.add_argument("--device", choices=("cpu", "auto", "cuda"), default="cpu",
                         help="where a checkpoint policy runs (default: cpu, where AIT is reported)")
     parser.add_argument("--threat-sweep", metavar="LOW..HIGH", default=None,

@@ -2,8 +2,11 @@
 
 :class:`WorkerFeed` is an ``EpisodeFeed`` for :func:`~redcrl_jsbsim.runner.training.train`. Between
 finished episodes it makes TD3 updates from the replay, as many as the in-process loop would have made for
-the steps received (one every ``update_every`` steps after ``learning_starts``), so the replay ratio never
-rises above the in-process one; it waits for episodes only when that budget is spent. Every ``sync_every``
+the steps received (one every ``update_every`` steps after ``learning_starts``), and it makes all of them
+before it takes the next episode, so the replay ratio is the in-process one at episode granularity (neither
+above it nor, with a learner slower than its workers, below it); it waits for episodes only when that budget
+is spent. A worker whose episode is not taken waits on its full pipe (or, on Ray, for its next call), so
+workers run at most an episode or two ahead of the learner. Every ``sync_every``
 updates, and whenever the curriculum changes stage, the workers get the new acting weights, the noise
 schedule and R_det (:class:`~redcrl_jsbsim.runner.workers.WorkerState`). Finished episodes are stored
 whole (``replay.add_episode``) and booked in the order they finish, each with the weight version that acted.
@@ -84,16 +87,18 @@ class WorkerFeed:
         """Learn until a worker's episode is in, then book it; None once a stop is requested."""
         t = self.trainer
         start = time.perf_counter()
-        while not self._pending:
+        while True:
             if t.stop_requested:
                 t.wall_s += time.perf_counter() - start
                 return None
-            learn = self.update_allowed()
-            self._pending.extend(self.pool.poll(0.0 if learn else IDLE_WAIT_S))
-            if learn and not self._pending:
+            if self.update_allowed():  # the updates owed for the steps booked so far come first
                 t.update()
                 if t.updates - self._synced_at >= t.config.sync_every:
                     self.publish()
+                continue
+            if self._pending:
+                break
+            self._pending.extend(self.pool.poll(IDLE_WAIT_S))
         data = self._pending.popleft()
         t.replay.add_episode(data.obs, data.actions, data.rewards, data.terminated, data.truncated)
         t.env_steps += data.result.steps
