@@ -42,60 +42,14 @@ COLUMNS_V1: dict[str, tuple[str, ...]] = {
 COLUMNS: dict[str, tuple[str, ...]] = {**COLUMNS_V1, "air": AIR_FIELDS}
 
 
-class Frame(NamedTuple):
-    """The world at one decision step, as the MAVLink link consumes it (field order = the tables')."""
-
-    t_s: float
-    lat_deg: float
-    lon_deg: float
-    alt_m: float
-    roll_rad: float
-    pitch_rad: float
-    yaw_rad: float
-    tas_mps: float
-    v_north_mps: float
-    v_east_mps: float
-    v_down_mps: float
-    nz_g: float
-    alpha_rad: float
-    throttle: float
-    nz_cmd_g: float
-    east_m: float
-    north_m: float
-    distance_to_target_m: float
-    target_east_m: float
-    target_north_m: float
-    target_lat_deg: float
-    target_lon_deg: float
-    target_alt_m: float
-    target_speed_mps: float
-    target_heading_rad: float
-    threat_east_m: np.ndarray
-    threat_north_m: np.ndarray
-    threat_lat_deg: np.ndarray
-    threat_lon_deg: np.ndarray
-    threat_alt_m: np.ndarray
-    threat_speed_mps: np.ndarray
-    threat_heading_rad: np.ndarray
-    sectors: tuple[int, int, int]
-    wind_north_mps: float
-    wind_east_mps: float
-    wind_down_mps: float
-    sensed_east_m: float
-    sensed_north_m: float
-    sensed_alt_m: float
-    sensed_heading_rad: float
-    sensed_tas_mps: float
-    sensed_target_east_m: float
-    sensed_target_north_m: float
-    sensed_distance_m: float
-    sensed_bearing_rad: float
-    sensed_d_left_m: float
-    sensed_d_front_m: float
-    sensed_d_right_m: float
-    sensed_dpsi_left_rad: float
-    sensed_dpsi_front_rad: float
-    sensed_dpsi_right_rad: float
+Frame = NamedTuple("Frame", [
+    *((name, float) for name in UAV_FIELDS + TARGET_FIELDS),
+    *((name, np.ndarray) for name in THREAT_FIELDS),
+    ("sectors", tuple),
+    *((name, float) for name in AIR_FIELDS),
+])
+Frame.__doc__ = """The world at one decision step, as the MAVLink link consumes it: the tables' columns in their order
+(threat fields as numpy rows over the threats), then the sector indices, then the ``air`` columns."""
 
 
 def frame_at(tables: Mapping[str, np.ndarray], i: int) -> Frame:
