@@ -52,3 +52,14 @@ def one_torch_thread() -> Iterator[None]:
         yield
     finally:
         torch.set_num_threads(before)
+
+
+def run_cli(main, argv: list[str], capsys) -> tuple[int, str]:
+    """A CLI ``main`` in process: its exit code (argparse's SystemExit included) and stderr, never a traceback."""
+    try:
+        code = main(argv)
+    except SystemExit as exc:
+        code = exc.code
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    return code, err

@@ -26,7 +26,7 @@ from redcrl_jsbsim.export.recording import save_recording
 from redcrl_jsbsim.flight import load_aircraft
 from redcrl_jsbsim.paths import AIRCRAFT_DIR, SCENARIOS_DIR
 from redcrl_jsbsim.scenario import load_scenario
-from agent_support import SMALL, TINY, load_script, set_flags, tree_digest
+from agent_support import SMALL, TINY, load_script, run_cli, set_flags, tree_digest
 from export_support import synthetic_recording
 
 train = load_script("train")
@@ -156,16 +156,6 @@ def test_generated_aircraft_files_load_finite_or_fail_in_one_line(data: dict) ->
 CHEAP = ("gamma", "tau", "lr_actor", "lr_critic", "max_grad_norm", "noise_sigma", "ou_theta", "target_noise",
          "batch_size", "n_step", "learning_starts", "policy_delay", "seed", "episodes", "device", "loss",
          "no_such_parameter")
-
-
-def run_cli(main, argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str]:
-    try:
-        code = main(argv)
-    except SystemExit as exc:
-        code = exc.code
-    captured = capsys.readouterr()
-    assert "Traceback" not in captured.err
-    return code, captured.err
 
 
 def check_outcome(code: int, err: str, before: dict, after: dict) -> None:

@@ -18,20 +18,14 @@ from redcrl_jsbsim.atomic import write_atomically
 from redcrl_jsbsim.flight.model_staging import STAGE_PREFIX, remove_stale_stages
 from redcrl_jsbsim.paths import SCENARIOS_DIR
 from redcrl_jsbsim.runner.run_dir import RunDir
-from agent_support import SMALL, TINY, load_script, set_flags, tree_digest
+from agent_support import SMALL, TINY, load_script, run_cli, set_flags, tree_digest
 
 train = load_script("train")
 RUN_FLAGS = ["--device", "cpu", "--no-progress", *set_flags(SMALL)]
 
 
 def call(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str]:
-    try:
-        code = train.main(argv)
-    except SystemExit as exc:
-        code = exc.code
-    err = capsys.readouterr().err
-    assert "Traceback" not in err
-    return code, err
+    return run_cli(train.main, argv, capsys)
 
 
 @pytest.fixture(scope="module")

@@ -7,20 +7,14 @@ from pathlib import Path
 import pytest
 import torch
 
-from agent_support import SMALL, TINY, load_script, set_flags, tree_digest
+from agent_support import SMALL, TINY, load_script, run_cli, set_flags, tree_digest
 
 train = load_script("train")
 evaluate = load_script("evaluate")
 
 
 def run_train(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str]:
-    try:
-        code = train.main(argv)
-    except SystemExit as exc:  # argparse
-        code = exc.code
-    err = capsys.readouterr().err
-    assert "Traceback" not in err
-    return code, err
+    return run_cli(train.main, argv, capsys)
 
 
 @pytest.fixture(scope="module")
