@@ -20,7 +20,7 @@ from redcrl_jsbsim.flight import load_aircraft
 from redcrl_jsbsim.paths import AIRCRAFT_DIR, SCENARIOS_DIR
 from redcrl_jsbsim.safe_yaml import MAX_BYTES
 from redcrl_jsbsim.scenario import load_scenario
-from agent_support import SMALL, TINY, load_script, set_flags, tree_digest
+from agent_support import SMALL, TINY, load_script, run_cli, set_flags, tree_digest
 from export_support import synthetic_recording
 
 train = load_script("train")
@@ -28,17 +28,6 @@ evaluate = load_script("evaluate")
 ALIAS_BOMB = "a: &a [x, x, x, x, x, x, x, x, x]\n" + "".join(
     f"{n}: &{n} [{', '.join([f'*{p}'] * 9)}]\n" for p, n in zip("abcdefgh", "bcdefghi"))
 RANDOM_BYTES = bytes(range(256)) * 8
-
-
-def call(main, argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str]:
-    """Run a CLI main in process; argparse's exit counts as a return."""
-    try:
-        code = main(argv)
-    except SystemExit as exc:
-        code = exc.code
-    err = capsys.readouterr().err
-    assert "Traceback" not in err
-    return code, err
 
 
 def one_error_line(err: str) -> str:
@@ -76,7 +65,7 @@ def test_hostile_yaml_is_one_error_everywhere(tmp_path: Path, capsys: pytest.Cap
     with pytest.raises(ConfigError, match="evil.yaml"):
         load_aircraft("evil", aircraft_dir)
     before = tree_digest(tmp_path)
-    code, err_text = call(train.main, ["--algo", "td3", "--config", str(bad), "--run-dir", str(tmp_path / "run")],
+    code, err_text = run_cli(train.main, ["--algo", "td3", "--config", str(bad), "--run-dir", str(tmp_path / "run")],
                           capsys)
     assert code == 2 and one_error_line(err_text).startswith(f"error: {bad}")
     assert tree_digest(tmp_path) == before
@@ -140,7 +129,7 @@ def test_aircraft_numbers_are_finite_and_typed(tmp_path: Path, section: str, key
 ])
 def test_train_refuses_absurd_hyper_parameters_before_anything(tmp_path: Path, capsys: pytest.CaptureFixture[str],
                                                                flags: list[str], words: str) -> None:
-    code, err = call(train.main, ["--algo", "td3", "--scenario", str(TINY), "--run-dir", str(tmp_path / "r"),
+    code, err = run_cli(train.main, ["--algo", "td3", "--scenario", str(TINY), "--run-dir", str(tmp_path / "r"),
                                   *flags], capsys)
     assert code == 2 and words in err and not (tmp_path / "r").exists()
 
@@ -151,7 +140,7 @@ def test_config_file_run_keys_and_values_are_checked(tmp_path: Path, capsys: pyt
                                                      text: str, words: str) -> None:
     cfg = tmp_path / "c.yaml"
     cfg.write_text(text)
-    code, err = call(train.main, ["--algo", "td3", "--config", str(cfg), "--run-dir", str(tmp_path / "r")], capsys)
+    code, err = run_cli(train.main, ["--algo", "td3", "--config", str(cfg), "--run-dir", str(tmp_path / "r")], capsys)
     assert code == 2 and f"error: {cfg}: {words}" in err and not (tmp_path / "r").exists()
 
 
@@ -163,7 +152,7 @@ def test_config_file_run_keys_and_values_are_checked(tmp_path: Path, capsys: pyt
 ])
 def test_evaluate_refuses_bad_numbers_at_once(tmp_path: Path, capsys: pytest.CaptureFixture[str], flags: list[str],
                                               words: str) -> None:
-    code, err = call(evaluate.main, ["--scenario", str(TINY), "--episodes", "1", "--no-progress", *flags], capsys)
+    code, err = run_cli(evaluate.main, ["--scenario", str(TINY), "--episodes", "1", "--no-progress", *flags], capsys)
     assert code == 2 and words in err
 
 
@@ -172,7 +161,7 @@ def test_unwritable_outputs_fail_before_any_simulation(tmp_path: Path, capsys: p
     blocker.write_text("x")
     before = tree_digest(tmp_path)
     for flags in (["--threat-sweep", "0..1", "--out", str(blocker / "sub")], ["--record", str(blocker)]):
-        code, err = call(evaluate.main, ["--scenario", str(TINY), "--episodes", "1", "--no-progress", *flags],
+        code, err = run_cli(evaluate.main, ["--scenario", str(TINY), "--episodes", "1", "--no-progress", *flags],
                          capsys)
         assert code == 2 and "error:" in err and "policy" not in capsys.readouterr().out
     assert tree_digest(tmp_path) == before
@@ -194,7 +183,7 @@ def test_replay_checks_every_output_before_writing_one(recording_file: Path, tmp
     blocker.write_text("x")
     argv = [str(recording_file), *(f.format(tmp=tmp_path, file=blocker) for f in flags)]
     before = tree_digest(tmp_path)
-    code, err = call(replay.main, argv, capsys)
+    code, err = run_cli(replay.main, argv, capsys)
     assert code == 2 and one_error_line(err).startswith("error: ")
     assert tree_digest(tmp_path) == before
 
@@ -222,14 +211,14 @@ def test_tampered_recordings_are_one_error(recording_file: Path, capsys: pytest.
     with pytest.raises(ConfigError) as err:
         load_recording(recording_file)
     assert err.value.field == field
-    code, text = call(replay.main, [str(recording_file)], capsys)
+    code, text = run_cli(replay.main, [str(recording_file)], capsys)
     assert code == 2 and one_error_line(text).startswith(f"error: {recording_file}: {field}: ")
 
 
 def test_a_bad_embedded_scenario_under_verify_is_one_error(recording_file: Path,
                                                            capsys: pytest.CaptureFixture[str]) -> None:
     tamper(recording_file, lambda h: h["scenario"].update(resolved={"name": "x", "timing": {"physics_hz": "fast"}}))
-    code, err = call(replay.main, [str(recording_file), "--verify"], capsys)
+    code, err = run_cli(replay.main, [str(recording_file), "--verify"], capsys)
     assert code == 2 and one_error_line(err).startswith(f"error: {recording_file}: header.scenario.resolved")
 
 
@@ -297,7 +286,7 @@ def test_evaluate_runs_with_a_damaged_run_directory(tmp_path: Path, capsys: pyte
     run = tmp_path / "run"
     run.mkdir()
     (run / "config.yaml").write_bytes(RANDOM_BYTES)
-    code, err = call(evaluate.main, ["--runs", str(run), "--out", str(tmp_path / "out"), "--no-progress"], capsys)
+    code, err = run_cli(evaluate.main, ["--runs", str(run), "--out", str(tmp_path / "out"), "--no-progress"], capsys)
     assert code == 2 and one_error_line(err).startswith(f"error: {run / 'config.yaml'}: a UTF-8 text config file")
     assert not (tmp_path / "out").exists()
 
@@ -306,7 +295,7 @@ def test_policy_export_checks_its_output_first(tmp_path: Path, capsys: pytest.Ca
     from redcrl_jsbsim import policy
 
     (tmp_path / "file").write_text("x")
-    code, err = call(policy.main, [str(tmp_path / "no_run"), str(tmp_path / "file" / "p.pt")], capsys)
+    code, err = run_cli(policy.main, [str(tmp_path / "no_run"), str(tmp_path / "file" / "p.pt")], capsys)
     assert code == 2 and "file: out: a directory, but this is an existing file" in err
 
 
