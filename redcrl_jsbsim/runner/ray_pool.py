@@ -87,6 +87,9 @@ class _Actor:
     def play(self, state: WorkerState | None) -> EpisodeData:
         return self.worker.play(state)
 
+    def pid(self) -> int:
+        return os.getpid()
+
 
 class RayPool:
     """N Ray actors, one CPU each; same contract as runner.process_pool.ProcessPool.
@@ -106,6 +109,7 @@ class RayPool:
         self._report = report
         self._state_ref: Any = None
         self._actors: list[Any] = []
+        self._pids: list[int] = []
         self._generation: list[int] = []
         """How many times each slot's actor was replaced: calls of a replaced actor are dropped, not re-reported."""
         self._stale: list[bool] = []
@@ -116,9 +120,14 @@ class RayPool:
                 self._actors.append(self._actor_class.remote(make_spec(slot)))
                 self._generation.append(0)
                 self._stale.append(True)
+            self._pids = ray.get([actor.pid.remote() for actor in self._actors])
         except BaseException:
             self.close()
             raise
+
+    def pids(self) -> list[int]:
+        """Process ids of the actors (on this machine for a local Ray)."""
+        return list(self._pids)
 
     def publish(self, state: WorkerState) -> None:
         self._state_ref = self._ray.put(state)
@@ -160,12 +169,14 @@ class RayPool:
 
     def _replace(self, slot: int, exc: Exception) -> None:
         self._ray.kill(self._actors[slot], no_restart=True)
-        self._actors[slot] = self._actor_class.remote(self._make_spec(slot))
+        old = self._pids[slot]
+        self._actors[slot] = actor = self._actor_class.remote(self._make_spec(slot))
+        self._pids[slot] = self._ray.get(actor.pid.remote())
         self._generation[slot] += 1
         self._stale[slot] = True
         self._fill(slot)
-        self._report(f"rollout worker {slot} (Ray actor) died ({type(exc).__name__}); its unfinished episodes are "
-                     f"lost; started a new actor in its place")
+        self._report(f"rollout worker {slot} (Ray actor, pid {old}) died ({type(exc).__name__}); its unfinished episode is "
+                     f"lost; started a new actor (pid {self._pids[slot]}) in its place")
 
     def close(self) -> None:
         for actor in self._actors:
