@@ -1,4 +1,4 @@
-"""Helpers shared by the LRGDE tests: scenario variants written to real files, episode rollouts."""
+"""Helpers shared by the LRGDE tests: scenario variants written to real files, episode rollouts, Phi(s)."""
 
 from __future__ import annotations
 
@@ -8,6 +8,7 @@ from typing import Any, Callable
 import numpy as np
 import yaml
 
+from redcrl_jsbsim.env.reward import closeness, potential
 from redcrl_jsbsim.paths import SCENARIOS_DIR
 from redcrl_jsbsim.scenario.loader import deep_merge
 
@@ -39,3 +40,12 @@ def rollout(env: Any, act: Callable[[np.ndarray, dict], np.ndarray], seed: int,
         if terminated or truncated:
             break
     return first, steps
+
+
+def potential_of(env: Any, info: dict) -> float:
+    """Phi(s) recomputed from ``info["state"]`` and ``info["sectors"]`` of ``env``'s current episode."""
+    s, scale = info["state"], env.potential_scale
+    radii = [(t.cutoff_radius_m, t.influence_radius_m) for t in env.snapshot().threats]
+    near = tuple(0.0 if i < 0 else closeness(d, scale.threat_bounds(*radii[i]))  # state order: front, left, right
+                 for i, d in zip(info["sectors"], (s[11], s[7], s[15])))  # sectors: left, front, right
+    return potential(s[3], s[4], near, scale)

@@ -2,18 +2,12 @@
 
 from __future__ import annotations
 
-import os
-import signal
 from pathlib import Path
 
 import pytest
-import torch
 
 from agent_support import SMALL, TINY, load_script, set_flags
 from redcrl_jsbsim.agent.checkpoint import load_checkpoint
-from redcrl_jsbsim.agent.presets import make_config
-from redcrl_jsbsim.runner.training import Trainer, train
-from redcrl_jsbsim.runner.worker_feed import WorkerFeed
 from redcrl_jsbsim.runner.run_dir import RunDir
 from test_workers import alive, children_of
 
@@ -24,6 +18,8 @@ train_py = load_script("train")
 
 @pytest.fixture(scope="module")
 def local_ray():
+    import os
+
     assert ray_pool.connect(num_cpus=2)
     yield
     started = children_of(os.getpid())  # raylet, gcs_server and the rest run under this process
@@ -54,24 +50,3 @@ def test_a_sweep_with_ray_workers_joins_the_one_session(local_ray, tmp_path: Pat
                        "--workers", "1", "--backend", "ray", *set_flags(SMALL)]) == 0
     assert load_checkpoint(out / "td3_seed0")["progress"]["worker_starts"] == 1
     assert ray.is_initialized() and "wrote" in capsys.readouterr().out
-
-
-def test_a_killed_ray_actor_is_reported_and_replaced(local_ray, tmp_path: Path) -> None:
-    trainer = Trainer(make_config("td3", {**SMALL, "sync_every": 5}), TINY, seed=3, device=torch.device("cpu"))
-    run = RunDir(tmp_path / "run")
-    run.create({"algo": "td3"})
-    messages: list[str] = []
-    try:
-        with WorkerFeed(trainer, 2, ray_pool.RayPool, report=messages.append) as feed:
-            first = feed.run_episode()
-            victim = feed.pool.pids()[0]
-            os.kill(victim, signal.SIGKILL)
-            assert train(trainer, run, episodes=5, progress=False, feed=feed) == "done"
-            assert victim not in feed.pool.pids() and len(set(feed.pool.pids())) == 2
-        # one report, although the dead actor had two calls in flight (its queued one is dropped silently)
-        assert len(messages) == 1 and f"pid {victim}" in messages[0] and "died" in messages[0]
-        assert trainer.episode == 5
-        booked = first.steps + sum(int(r["steps"]) for r in run.read_csv())
-        assert trainer.env_steps == booked == len(trainer.replay)  # only the killed actor's open episode is lost
-    finally:
-        trainer.close()

@@ -11,7 +11,7 @@ from redcrl_jsbsim.env.reward import (EVENT_NAMES, EventInputs, PotentialScale, 
                                       potential)
 from redcrl_jsbsim.guidance import ScriptedGuidance
 from redcrl_jsbsim.scenario.schema import Reward
-from lrgde_support import rollout, write_scenario
+from lrgde_support import potential_of, rollout, write_scenario
 
 SCALE = PotentialScale(d_los_max_m=10_000.0, sensor_range_m=5000.0, w_distance=1.0, w_azimuth=1.0, w_threat=1.0)
 SENSOR = SCALE.threat_bounds(600.0, 2000.0)  # threat_range "sensor": the radii do not matter
@@ -108,19 +108,11 @@ def test_potential_shaping_telescopes_over_a_real_episode(threat_range: str, tmp
     env = LRGDEEnv(write_scenario(tmp_path, {"reward": {"potential": {"threat_range": threat_range}}}))
     policy = ScriptedGuidance.for_env(env)
     gamma = env.scenario.reward.gamma
-    scale = env.potential_scale
-
-    def phi(info: dict) -> float:
-        s = info["state"]  # d_los, dpsi_los and the sector distances (state order: front, left, right)
-        radii = [(t.cutoff_radius_m, t.influence_radius_m) for t in env.snapshot().threats]
-        near = tuple(0.0 if i < 0 else closeness(d, scale.threat_bounds(*radii[i]))
-                     for i, d in zip(info["sectors"], (s[11], s[7], s[15])))  # left, front, right
-        return potential(s[3], s[4], near, scale)
-
     (obs, info0), steps = rollout(env, lambda o, i: policy.act(o, i), seed=3)
     shaped = [info["reward_terms"]["potential"] for *_, info in steps]
     discounted = sum(gamma**t * f for t, f in enumerate(shaped))
-    assert discounted == pytest.approx(gamma ** len(steps) * phi(steps[-1][4]) - phi(info0), abs=1e-9)
+    phi_end, phi_start = potential_of(env, steps[-1][4]), potential_of(env, info0)
+    assert discounted == pytest.approx(gamma ** len(steps) * phi_end - phi_start, abs=1e-9)
     for (_, reward, *_, info) in steps:  # the reward is exactly the sum of its terms
         assert reward == pytest.approx(sum(info["reward_terms"].values()), abs=1e-12)
     env.close()

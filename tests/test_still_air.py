@@ -1,6 +1,8 @@
 """Still air and perfect sensors are the defaults: lrgde_quick flies exactly as before moving air existed.
 
-The fixture was recorded on main (a68b793) before the atmosphere and sensor-error sections were added.
+The fixture was recorded on main (a68b793) before the atmosphere and sensor-error sections were added; it also
+pins the reward's default readings of the spec (``events_scope: field_of_view``, ``front_gone_on: left_front``,
+``zero_terminal_potential: false``), which lrgde_quick keeps.
 """
 
 from __future__ import annotations

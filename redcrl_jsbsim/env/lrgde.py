@@ -58,7 +58,8 @@ class LRGDEEnv(gym.Env[np.ndarray, np.ndarray]):
     ``R = R_b + F_P + F_E`` (spec section 2, weights from the scenario's
     ``reward``): basic +10 success, -1 failure, -1 takeover; potential shaping
     ``gamma Phi(s') - Phi(s)``; six events paying ``r_j exp(-t)``.
-    ``info["reward_terms"]`` holds each term.
+    ``info["reward_terms"]`` holds each term. ``reward.events_scope``, ``front_gone_on`` and
+    ``zero_terminal_potential`` pick readings of the spec (:mod:`redcrl_jsbsim.env.reward`).
 
     ## Starting State
     Drawn from ``self.np_random``: UAV position in the launch area, altitude,
@@ -148,6 +149,7 @@ class LRGDEEnv(gym.Env[np.ndarray, np.ndarray]):
         self._realistic = not (sc.atmosphere.still and sc.sensor.errors.perfect)
         self._errors = None if sc.sensor.errors.perfect else SensorErrorModel(sc.sensor.errors, self._sensor, self._dt)
         self._lock_rad = self._sensor.azimuth_rad
+        self._observed_events = sc.reward.events_scope == "observed"
 
     def _parse_options(self, options: dict[str, Any] | None) -> tuple[int | None, float | None]:
         """Check every option first, then reconfigure: a bad option changes nothing."""
@@ -205,11 +207,12 @@ class LRGDEEnv(gym.Env[np.ndarray, np.ndarray]):
             self._errors.advance(world.target.e, world.target.n)  # type: ignore[union-attr]
         self._steps += 1
         obs, phi, events, reason, info = self._measure(state)
-        reward, info["reward_terms"] = self._reward.step(phi, events, outcome_of(reason))
         truncated = reason == "time_limit"
+        terminated = reason is not None and not truncated
+        reward, info["reward_terms"] = self._reward.step(phi, events, outcome_of(reason), terminated)
         if self._renderer is not None:
             self._renderer.add(self.snapshot(), reason)
-        return obs, reward, reason is not None and not truncated, truncated, info
+        return obs, reward, terminated, truncated, info
 
     def _measure(self, st: OwnshipState) -> tuple[np.ndarray, float, EventInputs, str | None, dict]:
         """Geometry, sensing, termination, observation and info of the current state."""
@@ -233,7 +236,7 @@ class LRGDEEnv(gym.Env[np.ndarray, np.ndarray]):
         bounds = self._threat_bounds
         near = [0.0 if i < 0 else closeness(d, bounds[i]) for i, d in zip(reading.index, reading.distance)]
         phi = potential(d_los, dpsi_los, near, self.potential_scale)
-        events = EventInputs(abs(dpsi_los) <= self._lock_rad, closure > 0.0, reading.detected_mask, reading.front_mask)
+        events = EventInputs(abs(dpsi_los) <= self._lock_rad, closure > 0.0, *reading.event_masks(self._observed_events))
         if self._errors is None:
             self._sensed = sensed = Sensed(ue, un, st.alt_m, heading, st.tas_mps, tgt.e, tgt.n, d_los, dpsi_los, reading)
         else:

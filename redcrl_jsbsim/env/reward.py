@@ -1,9 +1,12 @@
 """Reward of spec section 2: basic + potential-based shaping + six decaying events.
 
 R = R_b + F_P + F_E with F_P = gamma * Phi(s') - Phi(s) (so the discounted sum
-of F_P over an episode telescopes to gamma^T Phi(s_T) - Phi(s_0)) and
+of F_P over an episode telescopes to gamma^T Phi(s_T) - Phi(s_0), or to -Phi(s_0)
+when a terminated episode's Phi(s_T) is zeroed) and
 F_E = sum_j r_j exp(-k t_j), t_j = decisions since event j last occurred.
-All weights come from the scenario's ``reward`` section.
+All weights come from the scenario's ``reward`` section, as do three readings of
+the spec: which threats events 3, 4 and 6 count (``events_scope``), when event 3
+fires (``front_gone_on``) and whether Phi(s_T) is 0 (``zero_terminal_potential``).
 """
 
 from __future__ import annotations
@@ -74,21 +77,24 @@ class EventInputs(NamedTuple):
 
     los_locked: bool  #: |dpsi_LOS| within the sensor azimuth
     closing: bool  #: closure rate on the target > 0
-    detected_mask: int
-    front_mask: int
+    detected_mask: int  #: bit i = threat i is counted (in the field of view, or observed: ``events_scope``)
+    front_mask: int  #: bit i = threat i is counted in the front sector
 
 
-def fired_events(prev: EventInputs, cur: EventInputs) -> tuple[bool, bool, bool, bool, bool, bool]:
+def fired_events(prev: EventInputs, cur: EventInputs,
+                 front_undetected: bool = False) -> tuple[bool, bool, bool, bool, bool, bool]:
     """Which events occur on the step from ``prev`` to ``cur`` (order of EVENT_NAMES).
 
     ``front_threat_gone``: a threat that was in the front sector is not in it now
-    (it left the sector or went out of sight); ``new_threat``: a threat not seen
-    before is seen now; ``fewer_threats``: the count of seen threats dropped.
+    (it left the sector or went out of sight), or with ``front_undetected`` is not
+    counted in any sector now; ``new_threat``: a threat not counted before is
+    counted now; ``fewer_threats``: the count of counted threats dropped.
     """
+    front_now = cur.detected_mask if front_undetected else cur.front_mask
     return (
         cur.los_locked and not prev.los_locked,
         cur.closing and not prev.closing,
-        (prev.front_mask & ~cur.front_mask) != 0,
+        (prev.front_mask & ~front_now) != 0,
         cur.detected_mask.bit_count() < prev.detected_mask.bit_count(),
         prev.los_locked and not cur.los_locked,
         (cur.detected_mask & ~prev.detected_mask) != 0,
@@ -98,7 +104,8 @@ def fired_events(prev: EventInputs, cur: EventInputs) -> tuple[bool, bool, bool,
 class RewardModel:
     """Keeps Phi(s) and the event clocks between steps; one instance per env."""
 
-    __slots__ = ("gamma", "basic", "event_r", "decay", "_phi", "_prev", "_since")
+    __slots__ = ("gamma", "basic", "event_r", "decay", "front_undetected", "zero_terminal", "_phi", "_prev",
+                 "_since")
 
     def __init__(self, reward: Reward) -> None:
         self.gamma = reward.gamma
@@ -109,6 +116,8 @@ class RewardModel:
         }
         self.event_r = tuple(getattr(reward.events, name) for name in EVENT_NAMES)
         self.decay = reward.event_decay
+        self.front_undetected = reward.front_gone_on == "undetected"
+        self.zero_terminal = reward.zero_terminal_potential
         self._phi = 0.0
         self._prev: EventInputs | None = None
         self._since = [-1] * len(EVENT_NAMES)
@@ -122,13 +131,20 @@ class RewardModel:
     def zero_terms() -> dict[str, float]:
         return dict.fromkeys(TERM_NAMES, 0.0)
 
-    def step(self, phi: float, events: EventInputs, outcome: str | None) -> tuple[float, dict[str, float]]:
-        """Total reward and each term for the step that ended in (phi, events, outcome)."""
+    def step(self, phi: float, events: EventInputs, outcome: str | None,
+             terminated: bool = False) -> tuple[float, dict[str, float]]:
+        """Total reward and each term for the step that ended in (phi, events, outcome).
+
+        ``terminated``: the episode ended in an absorbing state (not a truncation); with
+        ``zero_terminal_potential`` its potential counts as 0.
+        """
         basic = self.basic[outcome] if outcome is not None else 0.0
+        if terminated and self.zero_terminal:
+            phi = 0.0
         shaping = self.gamma * phi - self._phi
         terms = {"basic": basic, "potential": shaping}
         total = basic + shaping
-        fired = fired_events(self._prev, events)  # type: ignore[arg-type]
+        fired = fired_events(self._prev, events, self.front_undetected)  # type: ignore[arg-type]
         since, decay, exp, event_r = self._since, self.decay, math.exp, self.event_r
         for j, name in enumerate(EVENT_NAMES):
             t = since[j]

@@ -42,6 +42,18 @@ class SensorReading(NamedTuple):
     def detected_count(self) -> int:
         return self.detected_mask.bit_count()
 
+    def event_masks(self, observed_only: bool) -> tuple[int, int]:
+        """(detected, front) masks for the reward's events: every threat in the field of view, or with
+        ``observed_only`` each sector's nearest only (the threats the observation shows)."""
+        if not observed_only:
+            return self.detected_mask, self.front_mask
+        seen = 0
+        for i in self.index:
+            if i >= 0:
+                seen |= 1 << i
+        front = self.index[FRONT]
+        return seen, (1 << front if front >= 0 else 0)
+
 
 class Sensor:
     """Sector geometry and range of the front-hemisphere sensor."""

@@ -187,6 +187,21 @@ class Reward(Strict):
     events: EventRewards = EventRewards()
     event_decay: Real = Field(1.0, gt=0, le=1e3)
     """An event pays r_j * exp(-event_decay * t), t = decisions since it last occurred."""
+    events_scope: Literal["field_of_view", "observed"] = "field_of_view"
+    """Threats events 3, 4 and 6 count: every threat in the sensor's field of view, or only each sector's
+    nearest (the ones the observation and Phi_thr show)."""
+    front_gone_on: Literal["left_front", "undetected"] = "left_front"
+    """Event 3 fires when a counted front threat leaves the front sector (also into a side sector), or only
+    when it is no longer counted at all (spec Table 1: "no longer detected")."""
+    zero_terminal_potential: Annotated[bool, StrictType()] = False
+    """Phi(s_T) = 0 on a terminated step (not on a time-limit truncation, which bootstraps), so the shaped
+    return sums to -Phi(s_0) and no longer depends on where the episode ends."""
+
+
+HASH_NEUTRAL_DEFAULTS = {"events_scope": "field_of_view", "front_gone_on": "left_front",
+                         "zero_terminal_potential": False}
+"""Reward options added after content hashes were first written: at these values (the behaviour before
+them) they stay out of the hash, so checkpoints and policy cards from before still match their scenario."""
 
 
 class Scenario(Strict):
@@ -228,7 +243,12 @@ class Scenario(Strict):
     def content_sha256(self) -> str:
         """SHA-256 of the resolved scenario (``base:`` files merged, defaults filled): equal for equal content,
         wherever the file lives; training checkpoints keep it so a resume notices an edited scenario."""
-        text = json.dumps(self.model_dump(mode="json"), sort_keys=True)
+        data = self.model_dump(mode="json")
+        reward = data["reward"]
+        for key, value in HASH_NEUTRAL_DEFAULTS.items():
+            if reward[key] == value:
+                del reward[key]
+        text = json.dumps(data, sort_keys=True)
         return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
     @property
