@@ -11,7 +11,10 @@ from types import ModuleType
 
 import torch
 
+from redcrl_jsbsim.agent.checkpoint import load_checkpoint, write_checkpoint
+from redcrl_jsbsim.atomic import write_atomically
 from redcrl_jsbsim.paths import PROJECT_ROOT
+from redcrl_jsbsim.runner.run_dir import RunDir
 
 TINY = PROJECT_ROOT / "tests" / "data" / "tiny_quick.yaml"
 """lrgde_quick with 60-decision episodes."""
@@ -63,3 +66,16 @@ def run_cli(main, argv: list[str], capsys) -> tuple[int, str]:
     err = capsys.readouterr().err
     assert "Traceback" not in err
     return code, err
+
+
+def save_state(run: Path, state: dict) -> None:
+    """Write ``state`` (as :func:`load_checkpoint` gave it) back as ``run``'s checkpoint."""
+    state = {k: v for k, v in state.items() if k not in ("format", "version")}
+    write_atomically(RunDir(run).checkpoint_file, lambda f: write_checkpoint(f, state))
+
+
+def edit_checkpoint(run: Path, edit) -> None:
+    """Load ``run``'s checkpoint, apply ``edit(state)`` and write it back."""
+    state = load_checkpoint(run)
+    edit(state)
+    save_state(run, state)

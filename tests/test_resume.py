@@ -14,8 +14,9 @@ import torch
 from redcrl_jsbsim.agent.checkpoint import load_checkpoint
 from redcrl_jsbsim.agent.presets import make_config
 from redcrl_jsbsim.runner.run_dir import RunDir
+from redcrl_jsbsim.runner.seeding import LEGACY_SCHEME, SCHEME, episode_seed
 from redcrl_jsbsim.runner.training import Trainer, train
-from agent_support import SMALL, TINY, load_script, set_flags
+from agent_support import SMALL, TINY, edit_checkpoint, load_script, set_flags
 
 CPU = torch.device("cpu")
 
@@ -28,8 +29,28 @@ def recorder(trainer: Trainer) -> list[tuple]:
     return log
 
 
-def new_run(tmp_path: Path, name: str, algo: str = "redcrl") -> tuple[Trainer, RunDir]:
-    trainer = Trainer(make_config(algo, SMALL), TINY, seed=11, device=CPU)
+class SeedLog:
+    """Observer that keeps the env seed of every episode the trainer plays."""
+
+    def __init__(self, trainer: Trainer) -> None:
+        self.seeds: list[int] = []
+        trainer.observers.append(self)
+
+    def on_reset(self, env, obs, info, start) -> None:
+        self.seeds.append(start.seed)
+
+    def on_step(self, *args) -> None:
+        """Only resets matter."""
+
+    def on_episode_end(self, env, info) -> None:
+        """Only resets matter."""
+
+    def close(self) -> None:
+        """Holds nothing open."""
+
+
+def new_run(tmp_path: Path, name: str, algo: str = "redcrl", seeding: int = SCHEME) -> tuple[Trainer, RunDir]:
+    trainer = Trainer(make_config(algo, SMALL), TINY, seed=11, device=CPU, seeding=seeding)
     run = RunDir(tmp_path / name)
     run.create({"algo": algo})
     return trainer, run
@@ -67,6 +88,41 @@ def test_next_updates_after_resume_equal_an_uninterrupted_run(tmp_path: Path, al
     assert straight.agent.noise.state_dict() == resumed.agent.noise.state_dict()
     for t in (straight, resumed):
         t.close()
+
+
+def test_a_run_started_before_seeding_scheme_2_resumes_with_its_legacy_seeds(tmp_path: Path) -> None:
+    """A checkpoint without run.seeding (written before issue 11) continues with the seeds it started with."""
+    straight, run_a = new_run(tmp_path, "a", "td3", seeding=LEGACY_SCHEME)
+    log_a, seeds_a = recorder(straight), SeedLog(straight)
+    train(straight, run_a, episodes=3, progress=False)
+    straight.close()
+
+    first, run_b = new_run(tmp_path, "b", "td3", seeding=LEGACY_SCHEME)
+    log_b = recorder(first)
+    train(first, run_b, episodes=2, progress=False)
+    first.close()
+    assert load_checkpoint(run_b.checkpoint_file)["run"]["seeding"] == LEGACY_SCHEME
+    edit_checkpoint(run_b.path, lambda s: s["run"].pop("seeding"))  # now as a checkpoint from before issue 11
+
+    resumed = Trainer.from_checkpoint(run_b.checkpoint_file, CPU, algo="td3")
+    log_resumed, seeds_resumed = recorder(resumed), SeedLog(resumed)
+    train(resumed, run_b, episodes=3, progress=False)
+    resumed.close()
+    assert resumed.seeding == LEGACY_SCHEME
+    assert seeds_a.seeds == [episode_seed(11, e, LEGACY_SCHEME) for e in range(3)]
+    assert seeds_resumed.seeds == seeds_a.seeds[2:] != [episode_seed(11, 2)]  # the current scheme would differ
+    assert len(log_resumed) > 0 and log_b + log_resumed == log_a
+    assert load_checkpoint(run_b.checkpoint_file)["run"]["seeding"] == LEGACY_SCHEME  # never restamped as 2
+
+
+def test_a_new_run_records_its_seeding_scheme(tmp_path: Path) -> None:
+    trainer, run = new_run(tmp_path, "a", "td3")
+    seeds = SeedLog(trainer)
+    train(trainer, run, episodes=2, progress=False)
+    trainer.close()
+    assert load_checkpoint(run.checkpoint_file)["run"]["seeding"] == SCHEME == 2
+    assert seeds.seeds == [episode_seed(11, e) for e in range(2)]
+    assert seeds.seeds[0] != episode_seed(11, 0, LEGACY_SCHEME)
 
 
 def test_train_py_resume_matches_a_straight_run(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -13,12 +13,11 @@ import pytest
 import torch
 import yaml
 
-from redcrl_jsbsim.agent.checkpoint import load_checkpoint, write_checkpoint
-from redcrl_jsbsim.atomic import write_atomically
+from redcrl_jsbsim.agent.checkpoint import load_checkpoint
 from redcrl_jsbsim.flight.model_staging import STAGE_PREFIX, remove_stale_stages
 from redcrl_jsbsim.paths import SCENARIOS_DIR
 from redcrl_jsbsim.runner.run_dir import RunDir
-from agent_support import SMALL, TINY, load_script, run_cli, set_flags, tree_digest
+from agent_support import SMALL, TINY, edit_checkpoint, load_script, run_cli, save_state, set_flags, tree_digest
 
 train = load_script("train")
 RUN_FLAGS = ["--device", "cpu", "--no-progress", *set_flags(SMALL)]
@@ -53,17 +52,6 @@ def run_copy(finished: Path, tmp_path: Path) -> Path:
     return run
 
 
-def save_state(run: Path, state: dict) -> None:
-    state = {k: v for k, v in state.items() if k not in ("format", "version")}
-    write_atomically(RunDir(run).checkpoint_file, lambda f: write_checkpoint(f, state))
-
-
-def edit_checkpoint(run: Path, edit) -> None:
-    state = load_checkpoint(run)
-    edit(state)
-    save_state(run, state)
-
-
 def edit_config(run: Path, **changes) -> None:
     config = yaml.safe_load((run / "config.yaml").read_text())
     config.update(changes)
@@ -83,6 +71,7 @@ def edit_config(run: Path, **changes) -> None:
     ("ckpt_progress", "latest.pt: progress.episode: an integer >= 0"),
     ("ckpt_seed", "latest.pt: run.seed: an integer seed"),
     ("ckpt_hash", "latest.pt: run.scenario_sha256: the scenario's content hash (64 hex digits)"),
+    ("ckpt_seeding", "latest.pt: run.seeding: a seeding scheme of this version (1 or 2), got 3"),
     ("ckpt_bytes", "latest.pt: a checkpoint written by train.py"),
     ("wrong_flag", "--algo: invalid choice"),
 ])
@@ -117,6 +106,8 @@ def test_resume_refuses_what_does_not_belong_to_the_run(run_copy: Path, capsys: 
         edit_checkpoint(run, lambda s: s["run"].update(seed=-1))
     elif case == "ckpt_hash":
         edit_checkpoint(run, lambda s: s["run"].update(scenario_sha256="abc"))
+    elif case == "ckpt_seeding":
+        edit_checkpoint(run, lambda s: s["run"].update(seeding=3))
     elif case == "ckpt_bytes":
         RunDir(run).checkpoint_file.write_bytes(os.urandom(2000))
     before = tree_digest(run.parent)

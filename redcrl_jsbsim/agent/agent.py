@@ -46,11 +46,15 @@ def set_cpu_threads(config: AgentConfig, device: torch.device) -> None:
 class Agent:
     """Acts on observations one step at a time and owns the networks it learns with."""
 
-    def __init__(self, config: AgentConfig, obs_dim: int, act_dim: int, device: torch.device, seed: int) -> None:
+    def __init__(self, config: AgentConfig, obs_dim: int, act_dim: int, device: torch.device,
+                 seed: int | np.random.SeedSequence) -> None:
+        """``seed``: an int (taken as ``SeedSequence(seed)``) or the SeedSequence the noise, learner and network
+        init seeds are drawn from (a training run passes its own child, :mod:`redcrl_jsbsim.runner.seeding`)."""
         self.config = config
         self.obs_dim, self.act_dim = int(obs_dim), int(act_dim)
         self.device = device
-        noise_seed, learner_seed, init_seed = np.random.SeedSequence(seed).generate_state(3)
+        seeds = seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(seed)
+        noise_seed, learner_seed, init_seed = seeds.generate_state(3)
         # Network init draws from torch's global RNG: fork it so building an agent neither depends on nor
         # disturbs whatever else seeded torch.
         with torch.random.fork_rng(devices=[]):

@@ -1,7 +1,7 @@
 """What ``--resume`` checks before it continues a run: the checkpoint, config.yaml and episodes.csv agree.
 
-A checkpoint carries the algorithm, every hyper-parameter, the seed and the
-content hash of the scenario; the run directory's config.yaml says what the run
+A checkpoint carries the algorithm, every hyper-parameter, the seed, its seeding
+scheme and the content hash of the scenario; the run directory's config.yaml says what the run
 is. A resume refuses any disagreement (a checkpoint copied from another run,
 an edited scenario, a hand-edited config.yaml) and any damaged field, each as a
 :class:`~redcrl_jsbsim.errors.ConfigError` naming the file and the field.
@@ -18,13 +18,15 @@ from typing import Any
 
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.runner.run_dir import CSV_FIELDS, RunDir
+from redcrl_jsbsim.runner.seeding import LEGACY_SCHEME, SCHEMES
 from redcrl_jsbsim.validate import check_seed
 
 _SHA256 = re.compile(r"[0-9a-f]{64}")
 
 
 def check_run_fields(state: dict[str, Any], path: Path) -> dict[str, Any]:
-    """The checkpoint's ``run`` (scenario, its hash, seed) and ``progress`` sections, type-checked."""
+    """The checkpoint's ``run`` (scenario, its hash, seed, seeding scheme) and ``progress`` sections, type-checked;
+    the ``run`` returned has ``seeding`` filled in (the legacy scheme for a checkpoint written before it was kept)."""
     run = state.get("run")
     if not isinstance(run, dict):
         raise ConfigError(path, "run", "the scenario and seed of the run (incomplete checkpoint)")
@@ -37,6 +39,10 @@ def check_run_fields(state: dict[str, Any], path: Path) -> dict[str, Any]:
     elif not isinstance(digest, str) or not _SHA256.fullmatch(digest):
         raise ConfigError(path, "run.scenario_sha256", f"the scenario's content hash (64 hex digits), got {digest!r}")
     check_seed(run.get("seed"), path, "run.seed")
+    seeding = run.get("seeding", LEGACY_SCHEME)  # absent: started before issue 11, it goes on with those seeds
+    if isinstance(seeding, bool) or not isinstance(seeding, int) or seeding not in SCHEMES:
+        raise ConfigError(path, "run.seeding", f"a seeding scheme of this version ({' or '.join(map(str, SCHEMES))}), "
+                                               f"got {seeding!r}")
     progress = state.get("progress")
     if not isinstance(progress, dict):
         raise ConfigError(path, "progress", "the episode, step and wall-time counters (incomplete checkpoint)")
@@ -47,7 +53,7 @@ def check_run_fields(state: dict[str, Any], path: Path) -> dict[str, Any]:
     wall = progress.get("wall_s")
     if isinstance(wall, bool) or not isinstance(wall, (int, float)) or not 0.0 <= wall < math.inf:
         raise ConfigError(path, "progress.wall_s", f"a finite number of seconds >= 0, got {wall!r}")
-    return run
+    return {**run, "seeding": seeding}
 
 
 def read_run_config(run_dir: RunDir) -> dict[str, Any]:

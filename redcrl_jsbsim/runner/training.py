@@ -7,12 +7,11 @@ sampler and hands the |TD| back as new priorities (MFTE re-scores the whole
 buffer every ``rescore_every`` updates), and at episode end the curriculum
 records the outcome and may switch stage.
 
-Seeding block: one ``seed`` makes everything. The agent derives its network
-init, noise and smoothing streams from it (:class:`~redcrl_jsbsim.agent.agent.Agent`);
-the replay sampler gets its own numpy Generator; episode ``e`` resets the env
-with :func:`episode_seed` ``(seed, e)``, a pure function, so no env RNG state
-needs saving. Checkpoints hold every stream, so a run resumed from a
-checkpoint written at an episode end continues bit for bit (on CPU).
+Seeding block: one ``seed`` makes everything, each stream its own child of it (:mod:`~redcrl_jsbsim.runner.seeding`):
+the agent's network init, noise and smoothing streams (:class:`~redcrl_jsbsim.agent.agent.Agent`), the replay
+sampler's Generator, and the env seed of episode ``e``, a pure function of ``(seed, e)``, so no env RNG state
+needs saving. Checkpoints hold every stream and the scheme (``run.seeding``; without it: the legacy one), so a
+run resumed from a checkpoint written at an episode end continues bit for bit (on CPU).
 
 Episodes are played by :func:`~redcrl_jsbsim.runner.rollout.run_episode`, the loop every episode of the
 project goes through: the in-process learner is one of its observers (the recorder and the MAVLink link of
@@ -51,18 +50,15 @@ from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.runner.rollout import EpisodeObserver, EpisodeResult, EpisodeStart, env_for, run_episode
 from redcrl_jsbsim.runner.resume import check_run_fields
 from redcrl_jsbsim.runner.run_dir import RunDir
+from redcrl_jsbsim.runner.seeding import SCHEME, agent_seeds, episode_seed, replay_seeds
 from redcrl_jsbsim.runner.train_log import EpisodeSummary, StopOnInterrupt, log_episode
-
-
-def episode_seed(seed: int, episode: int) -> int:
-    """The env seed of training episode ``episode`` (0-based) of run ``seed``."""
-    return int(np.random.SeedSequence([seed, episode]).generate_state(1)[0])
 
 
 class Trainer:
     """Env, agent, replay and curriculum of one run, and the loop that drives them."""
 
-    def __init__(self, config: AgentConfig, scenario: str | Path, seed: int, device: torch.device) -> None:
+    def __init__(self, config: AgentConfig, scenario: str | Path, seed: int, device: torch.device,
+                 seeding: int = SCHEME) -> None:
         self.env = env_for(scenario)
         sc = self.env.unwrapped.scenario
         if config.gamma is None:
@@ -77,12 +73,14 @@ class Trainer:
         self.scenario_sha256 = sc.content_sha256()
         """What the run trains on; a resume refuses a scenario file whose content changed."""
         self.seed = int(seed)
+        self.seeding = seeding
+        """The seeding scheme (:mod:`~redcrl_jsbsim.runner.seeding`): the current one, or a resumed run's own."""
         obs_dim = self.env.observation_space.shape[0]
         act_dim = self.env.action_space.shape[0]
-        self.agent = Agent(config, obs_dim, act_dim, device, seed)
+        self.agent = Agent(config, obs_dim, act_dim, device, agent_seeds(self.seed, seeding))
         self.agent.explore = True
         self.replay = build_replay(config, obs_dim, act_dim)
-        self.replay_rng = np.random.default_rng(np.random.SeedSequence([seed, 1]))
+        self.replay_rng = np.random.default_rng(replay_seeds(self.seed, seeding))
         self.curriculum = build_curriculum(config, sc)
         self.episode = 0
         """Episodes finished."""
@@ -108,7 +106,8 @@ class Trainer:
         """Play and learn one episode in this process, to its end even after a Ctrl-C (see the module doc)."""
         start = time.perf_counter()
         r_det, stage, version = self.curriculum.r_det, self.curriculum.stage, self.updates
-        begin = EpisodeStart(self.episode, episode_seed(self.seed, self.episode), {"r_det_m": r_det}, stage)
+        env_seed = episode_seed(self.seed, self.episode, self.seeding)
+        begin = EpisodeStart(self.episode, env_seed, {"r_det_m": r_det}, stage)
         result = run_episode(self.env, self.agent, begin, [self._learning, *self.observers])
         self.wall_s += time.perf_counter() - start
         return self.finish_episode(result, r_det, stage, version)
@@ -164,7 +163,8 @@ class Trainer:
             "replay": self.replay.state_dict(),
             "replay_rng": self.replay_rng.bit_generator.state,
             "curriculum": self.curriculum.state_dict(),
-            "run": {"scenario": self.scenario, "scenario_sha256": self.scenario_sha256, "seed": self.seed},
+            "run": {"scenario": self.scenario, "scenario_sha256": self.scenario_sha256, "seed": self.seed,
+                    "seeding": self.seeding},
             "progress": {"episode": self.episode, "env_steps": self.env_steps, "wall_s": self.wall_s,
                          "worker_starts": self.worker_starts},
             "torch_rng": torch.get_rng_state(),
@@ -204,7 +204,7 @@ class Trainer:
             raise ConfigError(path, "config", "a mapping of hyper-parameters")
         config = apply_overrides(AgentConfig(), state["config"], f"{path} (config)")
         run = check_run_fields(state, path)
-        trainer = cls(config, run["scenario"], run["seed"], device)
+        trainer = cls(config, run["scenario"], run["seed"], device, run["seeding"])
         if run.get("scenario_sha256") not in (None, trainer.scenario_sha256):
             trainer.close()
             raise ConfigError(run["scenario"], None, f"the scenario this run was trained on (content SHA-256 "

@@ -7,7 +7,7 @@ episode's arrays (:class:`EpisodeData`). The same :class:`RolloutWorker` runs in
 
 Seeds: worker start ``n`` of a run with seed ``s`` (every start, replacements included, gets the next ``n``)
 draws its noise stream and the env seed of its ``k``-th episode from ``SeedSequence(s, spawn_key=(2, n[, k]))``,
-children of the run's one seed that never meet the in-process streams (spawn keys 0 and 1 are not used).
+children of the run's one seed that never meet the in-process streams (:mod:`~redcrl_jsbsim.runner.seeding`).
 """
 
 from __future__ import annotations
@@ -21,13 +21,7 @@ import torch
 from redcrl_jsbsim.agent.agent import Agent
 from redcrl_jsbsim.agent.config import AgentConfig, apply_overrides
 from redcrl_jsbsim.runner.rollout import EpisodeObserver, EpisodeResult, EpisodeStart, env_for, run_episode
-
-WORKER_SPAWN_KEY = 2
-
-
-def worker_seeds(run_seed: int, start: int) -> np.random.SeedSequence:
-    """The seed sequence of worker start ``start`` (0-based over the run, replacements included)."""
-    return np.random.SeedSequence(run_seed, spawn_key=(WORKER_SPAWN_KEY, start))
+from redcrl_jsbsim.runner.seeding import worker_episode_seed, worker_seeds
 
 
 class WorkerSpec(NamedTuple):
@@ -109,10 +103,8 @@ class RolloutWorker:
         self.spec = spec
         config = apply_overrides(AgentConfig(), spec.config, "worker config")
         self.env = env_for(spec.scenario)
-        seeds = worker_seeds(spec.run_seed, spec.start)
-        self._seeds = seeds
         self.agent = Agent(config, self.env.observation_space.shape[0], self.env.action_space.shape[0],
-                           torch.device("cpu"), int(seeds.generate_state(1)[0]))
+                           torch.device("cpu"), int(worker_seeds(spec.run_seed, spec.start).generate_state(1)[0]))
         self.agent.explore = True
         self.state: WorkerState | None = None
         self.episodes = 0
@@ -126,8 +118,7 @@ class RolloutWorker:
 
     def episode_seed(self, k: int) -> int:
         """Env seed of this worker's ``k``-th episode."""
-        child = np.random.SeedSequence(self.spec.run_seed, spawn_key=(*self._seeds.spawn_key, k))
-        return int(child.generate_state(1)[0])
+        return worker_episode_seed(self.spec.run_seed, self.spec.start, k)
 
     def play(self, state: WorkerState | None = None) -> EpisodeData:
         """Take ``state`` when given (newer weights), then play one episode: the call both pools make."""

@@ -1,0 +1,62 @@
+"""Every random stream of a training run, derived from the run's one seed.
+
+Scheme 2 (:data:`SCHEME`, runs started since issue 11): each purpose is a child of the root
+``SeedSequence(seed)`` with its own first spawn-key word, so no two streams can coincide:
+
+==================  ==========================  =====================================================
+purpose             spawn_key                   stream
+==================  ==========================  =====================================================
+:data:`EPISODES`    ``(0, e)``                  env seed of in-process training episode ``e``
+:data:`AGENT`       ``(1,)``                    the agent's network init, learner and noise streams
+:data:`WORKERS`     ``(2, n)``, ``(2, n, k)``   rollout worker start ``n``; the env seed of its episode ``k``
+:data:`REPLAY`      ``(3,)``                    the replay sampler's Generator
+==================  ==========================  =====================================================
+
+Scheme 1 (:data:`LEGACY_SCHEME`, checkpoints without ``run.seeding``) is how runs were seeded before:
+episodes ``SeedSequence([seed, e])``, agent ``SeedSequence(seed)``, replay ``SeedSequence([seed, 1])``,
+workers as in scheme 2. numpy pads entropy with zeros, so ``SeedSequence(seed) == SeedSequence([seed, 0])``:
+the agent's noise stream drew exactly what episode 0's env drew, and the replay sampler was seeded like
+episode 1's env. It is kept only so that such a run resumes with the seeds it started with.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+EPISODES, AGENT, WORKERS, REPLAY = 0, 1, 2, 3
+"""First spawn-key word of each purpose (scheme 2)."""
+SCHEME = 2
+"""The seeding scheme of new runs, stored in the checkpoint as ``run.seeding``."""
+LEGACY_SCHEME = 1
+"""The scheme of a checkpoint without ``run.seeding``."""
+SCHEMES = (LEGACY_SCHEME, SCHEME)
+
+
+def _child(seed: int, *key: int) -> np.random.SeedSequence:
+    return np.random.SeedSequence(seed, spawn_key=key)
+
+
+def episode_seed(seed: int, episode: int, scheme: int = SCHEME) -> int:
+    """The env seed of in-process training episode ``episode`` (0-based) of run ``seed``."""
+    seeds = np.random.SeedSequence([seed, episode]) if scheme == LEGACY_SCHEME else _child(seed, EPISODES, episode)
+    return int(seeds.generate_state(1)[0])
+
+
+def agent_seeds(seed: int, scheme: int = SCHEME) -> np.random.SeedSequence:
+    """What the run's :class:`~redcrl_jsbsim.agent.agent.Agent` derives its streams from."""
+    return np.random.SeedSequence(seed) if scheme == LEGACY_SCHEME else _child(seed, AGENT)
+
+
+def replay_seeds(seed: int, scheme: int = SCHEME) -> np.random.SeedSequence:
+    """What the replay sampler's Generator is seeded with."""
+    return np.random.SeedSequence([seed, 1]) if scheme == LEGACY_SCHEME else _child(seed, REPLAY)
+
+
+def worker_seeds(seed: int, start: int) -> np.random.SeedSequence:
+    """The seed sequence of worker start ``start`` (0-based over the run, replacements included; both schemes)."""
+    return _child(seed, WORKERS, start)
+
+
+def worker_episode_seed(seed: int, start: int, k: int) -> int:
+    """The env seed of the ``k``-th episode of worker start ``start`` (both schemes)."""
+    return int(_child(seed, WORKERS, start, k).generate_state(1)[0])
