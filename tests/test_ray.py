@@ -1,14 +1,25 @@
-"""The Ray backend on a real local Ray (num_cpus=2), one session shared by the module and shut down after it."""
+"""The Ray backend and sweeps with runs on Ray, on a real local Ray (num_cpus=2), one session shared by the module
+and shut down after it (the Ctrl-C test's sweep process starts its own)."""
 
 from __future__ import annotations
 
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pytest
 
-from agent_support import SMALL, TINY, load_script, set_flags
+from agent_support import SMALL, TINY, load_script, run_cli, set_flags
 from redcrl_jsbsim.agent.checkpoint import load_checkpoint
+from redcrl_jsbsim.commands import sweep
+from redcrl_jsbsim.paths import PROJECT_ROOT
+from redcrl_jsbsim.runner import sweep_ray
 from redcrl_jsbsim.runner.run_dir import RunDir
+from test_sweep import sweep_twice
 from test_workers import alive, children_of
 
 ray = pytest.importorskip("ray")  # in [dev]; the import is the only thing skipped without it
@@ -18,8 +29,6 @@ train_py = load_script("train")
 
 @pytest.fixture(scope="module")
 def local_ray():
-    import os
-
     assert ray_pool.connect(num_cpus=2)
     yield
     started = children_of(os.getpid())  # raylet, gcs_server and the rest run under this process
@@ -43,10 +52,74 @@ def test_training_on_ray_actors_finishes_episodes_and_writes_a_checkpoint(local_
 
 def test_a_sweep_with_ray_workers_joins_the_one_session(local_ray, tmp_path: Path,
                                                         capsys: pytest.CaptureFixture[str]) -> None:
-    from redcrl_jsbsim.commands import sweep
-
     out = tmp_path / "compare"
     assert sweep.main(["--algos", "td3", "--seeds", "0", "--scenario", str(TINY), "--episodes", "2", "--out", str(out),
                        "--workers", "1", "--backend", "ray", *set_flags(SMALL)]) == 0
     assert load_checkpoint(out / "td3_seed0")["progress"]["worker_starts"] == 1
     assert ray.is_initialized() and "wrote" in capsys.readouterr().out
+
+
+def test_a_sweep_on_ray_runs_each_run_as_a_task_resumes_and_skips(local_ray, tmp_path: Path,
+                                                                    capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "compare"
+    first = sweep_twice(out, capsys, "--runs-on", "ray")
+    for seed in (0, 1):
+        assert f"started td3_seed{seed} on {socket.gethostname()} (log {out}/td3_seed{seed}.log)" in first
+        assert "checkpoint:" in (out / f"td3_seed{seed}.log").read_text()  # train.py's output, written by the task
+    assert not (out / sweep_ray.TOKEN_FILE).exists() and ray.is_initialized()  # a joined session is left open
+
+
+def test_a_sweep_on_ray_refuses_a_run_no_node_can_hold(local_ray, tmp_path: Path,
+                                                       capsys: pytest.CaptureFixture[str]) -> None:
+    code, err = run_cli(sweep.main, ["--algos", "td3", "--scenario", str(TINY), "--out", str(tmp_path / "out"),
+                                     "--runs-on", "ray", "--workers", "2"], capsys)
+    assert code == 2 and err.startswith("error: --workers: at most 1 with --runs-on ray")
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_node_that_does_not_see_out_reports_it_and_runs_nothing(local_ray, tmp_path: Path) -> None:
+    from ray.util.queue import Queue
+
+    (tmp_path / sweep_ray.TOKEN_FILE).write_text("another sweep's token")  # the same path, not the same OUT
+    reports = Queue(actor_options={"num_cpus": 0})
+    assert sweep_ray._run(str(tmp_path), "td3_seed0", ["--no-such-flag"], "this sweep's token", reports) is None
+    assert reports.get(timeout=10) == ("td3_seed0", socket.gethostname(), False)
+    assert list(tmp_path.iterdir()) == [tmp_path / sweep_ray.TOKEN_FILE]  # no log, no run directory
+    reports.shutdown()
+
+
+def descendants(pid: int) -> set[int]:
+    """Every live process below ``pid`` in the process table."""
+    found, todo = set(), [pid]
+    while todo:
+        children = children_of(todo.pop(), trackers=True)
+        found |= children
+        todo += children
+    return found
+
+
+def test_ctrl_c_stops_every_ray_run_with_a_checkpoint_and_leaves_no_process(tmp_path: Path) -> None:
+    """A sweep process with its own local Ray; one SIGINT once both runs have played an episode."""
+    out = tmp_path / "compare"
+    runs = [out / "td3_seed0", out / "td3_seed1"]
+    proc = subprocess.Popen([sys.executable, "-m", "redcrl_jsbsim.sweep", "--algos", "td3", "--seeds", "0..1",
+                             "--scenario", str(TINY), "--episodes", "1000", "--out", str(out), "--runs-on", "ray",
+                             *set_flags(SMALL)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            env={**os.environ, "PYTHONPATH": str(PROJECT_ROOT)})
+    try:
+        deadline = time.monotonic() + 120
+        while not all((run / "episodes.csv").is_file() and RunDir(run).read_csv() for run in runs):
+            assert proc.poll() is None and time.monotonic() < deadline
+            time.sleep(0.2)
+        tree = descendants(proc.pid)
+        trains = {p for p in tree if b"redcrl_jsbsim.commands.train" in Path(f"/proc/{p}/cmdline").read_bytes()}
+        assert len(trains) == 2  # the runs, below Ray's workers, below the sweep
+        proc.send_signal(signal.SIGINT)
+        output, _ = proc.communicate(timeout=120)
+    finally:
+        proc.kill()
+    assert proc.returncode == 130 and "run the same command again to resume" in output
+    assert alive(tree, wait_s=30.0) == set(), "a process outlived the sweep"
+    for run in runs:
+        assert "interrupted: " in run.with_suffix(".log").read_text()  # the SIGINT path, not a kill
+        assert sweep.run_status(run, 1000, None) == "interrupted"

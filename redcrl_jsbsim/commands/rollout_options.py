@@ -84,13 +84,11 @@ def attach_observers(trainer: Trainer, run_dir: RunDir, args: argparse.Namespace
 def backend_session(args: argparse.Namespace) -> ContextManager[object]:
     """The Ray session of ``--backend ray``, joined (or started) now: an unreachable address is a ConfigError
     before anything is written; leaving the context shuts down what was started here."""
-    stack = contextlib.ExitStack()
-    if args.backend == "ray":
-        from redcrl_jsbsim.runner import ray_pool
+    if args.backend != "ray":
+        return contextlib.nullcontext()
+    from redcrl_jsbsim.runner import ray_pool
 
-        if ray_pool.connect(args.ray_address):
-            stack.callback(ray_pool.shutdown)
-    return stack
+    return ray_pool.session(args.ray_address)
 
 
 def worker_recorders(directory: str, every: int, start: int) -> list[EpisodeObserver]:

@@ -4,8 +4,10 @@
         --scenario scenarios/lrgde_quick.yaml --max-minutes 15 --out runs/compare
 
 Runs go to OUT/<algo>_seed<S> and run as separate train.py processes, as many at once as ``--parallel``
-(default: the cores this process may use). A finished run (its checkpoint has the episodes, or the minutes)
-is skipped, an interrupted one is resumed (``--resume``), so the same command continues a stopped sweep.
+(default: the cores this process may use), or with ``--runs-on ray`` as Ray tasks of 1 + ``--workers`` CPUs
+each, on a local Ray or the cluster of ``--ray-address`` (runner.sweep_ray; every node must see OUT).
+A finished run (its checkpoint has the episodes, or the minutes) is skipped, an interrupted one is resumed
+(``--resume``), so the same command continues a stopped sweep.
 Each run's output goes to OUT/<algo>_seed<S>.log. At the end OUT gets what ``evaluate.py --runs`` writes
 (comparison.md with Tables 2, 3 and 5, dsr.png). Ctrl-C stops every run with a checkpoint.
 """
@@ -16,10 +18,10 @@ import argparse
 import os
 import shutil
 import signal
-import subprocess
 import sys
 import time
 from pathlib import Path
+from typing import ContextManager
 
 from redcrl_jsbsim.agent.agent import resolve_device
 from redcrl_jsbsim.agent.checkpoint import load_checkpoint
@@ -29,8 +31,11 @@ from redcrl_jsbsim.cli import add_version, non_negative_int, positive_float, pos
 from redcrl_jsbsim.commands.rollout_options import add_worker_arguments, backend_session, check_worker_arguments
 from redcrl_jsbsim.commands.train import parse_set
 from redcrl_jsbsim.errors import ConfigError
+from redcrl_jsbsim.runner import ray_pool
 from redcrl_jsbsim.runner.comparison import write_comparison
 from redcrl_jsbsim.runner.run_dir import RunDir
+from redcrl_jsbsim.runner.run_process import start_train
+from redcrl_jsbsim.runner.sweep_ray import check_fits, run_on_ray
 from redcrl_jsbsim.scenario import load_scenario
 from redcrl_jsbsim.validate import MAX_SEED
 
@@ -49,13 +54,18 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--out", type=Path, required=True, help="directory of the runs and the tables")
     parser.add_argument("--parallel", type=positive_int, metavar="N",
                         help=f"runs at once (default: the {CORES} cores this process may use, divided by 1 + "
-                             "--workers with local workers)")
+                             "--workers with local workers; with --runs-on ray all, queued by Ray until a node has "
+                             "1 + --workers CPUs free)")
     parser.add_argument("--test-episodes", type=non_negative_int, default=0, metavar="N",
                         help="test each checkpoint on N episodes for Table 3 (default: 0)")
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
                         help="hyper-parameter override for every run (repeatable)")
     parser.add_argument("--device", choices=("auto", "cpu", "cuda"), default="cpu")
-    add_worker_arguments(parser)  # passed on to every run; with Ray all runs share one session
+    parser.add_argument("--runs-on", choices=("local", "ray"), default="local",
+                        help="where the runs execute: processes on this machine (default) or Ray tasks of 1 + "
+                             "--workers CPUs each (their workers: processes on the same node), on a local Ray or "
+                             "the cluster of --ray-address; OUT must be on a file system every node sees")
+    add_worker_arguments(parser)  # passed on to every run; with --backend ray all runs' workers share one session
     return add_version(parser)
 
 
@@ -69,20 +79,19 @@ def run_status(path: Path, episodes: int, max_minutes: float | None) -> str:
     return "finished" if progress["episode"] >= episodes or out_of_time else "interrupted"
 
 
-def train_command(args: argparse.Namespace, algo: str, seed: int, path: Path, status: str) -> list[str]:
+def train_argv(args: argparse.Namespace, algo: str, seed: int, path: Path, status: str) -> list[str]:
+    """train.py's argv for one run: ``--resume`` for an interrupted one (wherever it runs)."""
     budget = ["--episodes", str(args.episodes), "--no-progress", "--device", args.device]
     if args.max_minutes is not None:
         budget += ["--max-minutes", str(args.max_minutes)]
-    command = [sys.executable, "-m", "redcrl_jsbsim.commands.train"]
     if args.workers:
         budget += ["--workers", str(args.workers), "--backend", args.backend]
-    if args.ray_address:
+    if args.backend == "ray":
         budget += ["--ray-address", args.ray_address]
     if status == "interrupted":
-        return [*command, "--resume", str(path), *budget]
+        return ["--resume", str(path), *budget]
     sets = [flag for item in args.overrides for flag in ("--set", item)]
-    return [*command, "--algo", algo, "--seed", str(seed), "--scenario", args.scenario, "--run-dir", str(path),
-            *budget, *sets]
+    return ["--algo", algo, "--seed", str(seed), "--scenario", args.scenario, "--run-dir", str(path), *budget, *sets]
 
 
 def child_environment() -> dict[str, str]:
@@ -92,19 +101,16 @@ def child_environment() -> dict[str, str]:
 
 
 def run_all(jobs: list[tuple[str, list[str]]], parallel: int, out: Path) -> list[str]:
-    """Run ``(name, command)`` jobs, ``parallel`` at a time; the names of those that failed."""
+    """Run ``(name, train.py argv)`` jobs here, ``parallel`` at a time; the names of those that failed."""
     waiting, running, failed = list(jobs), {}, []
     environment = child_environment()
     try:
         while waiting or running:
             while waiting and len(running) < parallel:
-                name, command = waiting.pop(0)
+                name, argv = waiting.pop(0)
                 log = open(out / f"{name}.log", "a", encoding="utf-8")
-                # its own session: a Ctrl-C reaches the sweep only, which passes exactly one on (a second one
-                # would make train.py abort without its checkpoint)
-                running[name] = (subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT,
-                                                  start_new_session=True, env=environment), log)
-                print(f"started {name}", flush=True)
+                running[name] = (start_train(argv, log, env=environment), log)  # a Ctrl-C reaches the sweep only
+                print(f"started {name} (log {log.name})", flush=True)
             for name, (proc, log) in list(running.items()):
                 if proc.poll() is not None:
                     log.close()
@@ -139,8 +145,17 @@ def parse_seeds(text: str) -> list[int]:
 
 
 def check(args: argparse.Namespace) -> list[int]:
-    """The seeds; ConfigError for a bad scenario, seed range, override or worker flag, before any run starts."""
-    check_worker_arguments(args)
+    """The seeds; ConfigError for a bad scenario, seed range, override, worker or placement flag, before any run
+    starts."""
+    if args.runs_on == "ray":
+        if args.backend == "ray":
+            raise ConfigError(None, "--runs-on", "local with --backend ray (with --runs-on ray a run's workers are "
+                                                 "processes on its node: --backend process)")
+        ray_pool.check_address(args.ray_address)
+    elif args.ray_address is not None and args.backend != "ray":
+        raise ConfigError(None, "--ray-address", "given with --backend ray or --runs-on ray only")
+    else:
+        check_worker_arguments(args)
     seeds = parse_seeds(args.seeds)
     load_scenario(args.scenario)
     for algo in args.algos:
@@ -152,12 +167,12 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         seeds = check(args)
-        with backend_session(args):
+        with session(args):
             if args.backend == "ray" and args.ray_address is None:
-                from redcrl_jsbsim.runner.ray_pool import session_address
-
-                args.ray_address = session_address()  # every run joins the one local session
-            if args.parallel is None:
+                args.ray_address = ray_pool.session_address()  # every run joins the one local session
+            if args.runs_on == "ray":
+                check_fits(1 + args.workers)
+            if args.parallel is None and args.runs_on == "local":
                 args.parallel = max(1, CORES // (1 + args.workers)) if args.backend == "process" else CORES
             text = sweep(args, seeds)
     except ConfigError as exc:
@@ -172,6 +187,11 @@ def main(argv: list[str] | None = None) -> int:
     return 0
 
 
+def session(args: argparse.Namespace) -> ContextManager[object]:
+    """The Ray session the runs (``--runs-on ray``) or their workers (``--backend ray``) use, joined now."""
+    return ray_pool.session(args.ray_address) if args.runs_on == "ray" else backend_session(args)
+
+
 def sweep(args: argparse.Namespace, seeds: list[int]) -> str | None:
     """Run what is left of the sweep; the comparison's text, None when a run failed."""
     args.out.mkdir(parents=True, exist_ok=True)
@@ -184,8 +204,11 @@ def sweep(args: argparse.Namespace, seeds: list[int]) -> str | None:
             if status == "new" and path.exists():
                 shutil.rmtree(path)  # started, but never reached a checkpoint: nothing to resume
             if status != "finished":
-                jobs.append((path.name, train_command(args, algo, seed, path, status)))
-    failed = run_all(jobs, args.parallel, args.out)
+                jobs.append((path.name, train_argv(args, algo, seed, path, status)))
+    if args.runs_on == "ray":
+        failed = run_on_ray(jobs, args.out, cpus=1 + args.workers, parallel=args.parallel)
+    else:
+        failed = run_all(jobs, args.parallel, args.out)
     if failed:
         print(f"error: {', '.join(failed)}: runs that failed (see their .log files)", file=sys.stderr)
         return None

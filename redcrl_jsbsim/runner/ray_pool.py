@@ -8,6 +8,7 @@ package installed. Ray is an optional extra: ``pip install -e '.[ray]'``.
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import os
 import re
@@ -28,7 +29,8 @@ def _ray() -> Any:
     try:
         import ray
     except ImportError:
-        raise ConfigError(None, "--backend", "ray installed for --backend ray (pip install -e '.[ray]')") from None
+        raise ConfigError(None, "--backend", "ray installed for --backend ray and the sweep's --runs-on ray "
+                                            "(pip install -e '.[ray]')") from None
     return ray
 
 
@@ -67,6 +69,15 @@ def connect(address: str | None = None, num_cpus: int | None = None) -> bool:
     except (ConnectionError, ValueError, RuntimeError, TimeoutError) as exc:
         raise ConfigError(None, "--ray-address", f"a reachable Ray cluster ({type(exc).__name__}: {exc})") from None
     return True
+
+
+def session(address: str | None = None) -> contextlib.ExitStack:
+    """:func:`connect` now (a ConfigError now for a bad or unreachable address); leaving the returned context
+    shuts down what this call started or joined."""
+    stack = contextlib.ExitStack()
+    if connect(address):
+        stack.callback(shutdown)
+    return stack
 
 
 def session_address() -> str:
