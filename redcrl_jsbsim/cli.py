@@ -3,10 +3,26 @@
 from __future__ import annotations
 
 import argparse
+import signal
+import sys
+from collections.abc import Callable
+from typing import NoReturn
 
 from redcrl_jsbsim import __version__
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.validate import check_seed
+
+
+def exit_with(main: Callable[[], int]) -> NoReturn:
+    """A command's process entry: exit with ``main()``'s status. Once it has returned the process only exits, so
+    a late Ctrl-C (the second of two, arriving as an aborted run returns 130) must not turn into a
+    KeyboardInterrupt at exit (status -2)."""
+    try:
+        code = main()
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+    except KeyboardInterrupt:
+        code = 130
+    sys.exit(code)
 
 
 def add_version(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
