@@ -25,6 +25,8 @@ ReplayKind = Literal["uniform", "prioritized", "mfte"]
 CurriculumKind = Literal["adt", "fixed"]
 NoiseKind = Literal["gaussian", "ou", "adaptive_gaussian", "adaptive_ou"]
 LossKind = Literal["mse", "huber"]
+StageSwitchKind = Literal["keep", "relabel", "retire"]
+LambdaMode = Literal["constant", "stage"]
 OptimizerKind = Literal["adam", "adamw"]
 
 
@@ -112,7 +114,16 @@ class AgentConfig:
     mfte_k2: float = 1.0
     """Slope of the learning value above lambda."""
     mfte_lambda: float = 0.5
-    """Curriculum factor lambda: the |TD| at which the learning value peaks."""
+    """Curriculum factor lambda: the |TD| at which the learning value peaks (at the first ADT stage with
+    ``mfte_lambda_mode: stage``)."""
+    mfte_lambda_mode: LambdaMode = "constant"
+    """constant: lambda = ``mfte_lambda`` throughout (the authors' code); stage: lambda follows the ADT stage, the
+    paper's "curriculum factor that indicates the learning stages": mfte_lambda + f(g_i) (mfte_lambda_final -
+    mfte_lambda), f(g_i) the stage difficulty (0 first, 1 last; 1 without a curriculum). README, Agents."""
+    mfte_lambda_final: float = 2.0
+    """lambda at the last ADT stage with ``mfte_lambda_mode: stage``. 2: in REDCRL checkpoints on lrgde_quick
+    crash steps (|TD| ~ 1..5, median of all ~ 0.2) are then drawn at 0.89..0.95x the uniform rate, against
+    0.75..0.87x at 0.5 (README, Agents, "AMFER at a stage switch")."""
     rescore_every: int = 1000
     """Updates between re-scoring every stored transition's TD error (MFTE); 0 disables."""
 
@@ -123,6 +134,10 @@ class AgentConfig:
     """Converged success rate: DSR threshold that moves ADT to the next subtask and defines LT."""
     dsr_window: int = 50
     """N_DSR, episodes in the DSR window."""
+    stage_switch: StageSwitchKind = "keep"
+    """What happens to stored successes farther from the target than the new R_det after an ADT switch: keep
+    (the paper), relabel (no longer terminal, success bonus removed: they bootstrap) or retire (no longer
+    sampled, with the n_step - 1 steps whose returns reach them). agent/replay/stage_switch.py; README, Agents."""
 
     # --- exploration ----------------------------------------------------------------
     noise: NoiseKind = "adaptive_ou"
@@ -244,7 +259,7 @@ FLOAT_RANGES: dict[str, tuple[float, float, bool]] = {
     "grad_clip_value": (0.0, 1e6, False),
     "beta0": (0.0, 1.0, False), "beta_increment": (0.0, 1.0, False), "noise_sigma": (0.0, 10.0, False),
     "noise_sigma_min": (0.0, 10.0, False), "ou_theta": (0.0, 1.0, False), "mfte_k1": (0.0, 1e3, False),
-    "mfte_k2": (0.0, 1e3, False), "mfte_lambda": (0.0, 1e3, False),
+    "mfte_k2": (0.0, 1e3, False), "mfte_lambda": (0.0, 1e3, False), "mfte_lambda_final": (0.0, 1e3, False),
 }
 REPLAY_BYTES_PER_STEP = 256
 """Generous estimate of the replay's memory per stored step (observation, action, flags, priority trees)."""

@@ -43,3 +43,11 @@ def build_curriculum(config: AgentConfig, scenario: Scenario) -> DetectionCurric
     if config.curriculum == "fixed" or cur.n_stages == 1:
         return DetectionCurriculum.fixed(scenario.r_det_m, config.dsr_window, config.csr)
     return DetectionCurriculum(cur.r_det_min_m, cur.r_det_max_m, cur.n_stages, config.dsr_window, config.csr)
+
+
+def curriculum_factor(config: AgentConfig, curriculum: DetectionCurriculum) -> float:
+    """MFTE's lambda at the curriculum's current stage: ``mfte_lambda`` (constant), or with ``stage`` linear in
+    the stage difficulty f(g_i) from ``mfte_lambda`` at the first stage to ``mfte_lambda_final`` at the last."""
+    if config.mfte_lambda_mode == "constant":
+        return config.mfte_lambda
+    return config.mfte_lambda + curriculum.difficulty * (config.mfte_lambda_final - config.mfte_lambda)

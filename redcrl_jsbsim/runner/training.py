@@ -43,10 +43,13 @@ from tqdm import tqdm
 from redcrl_jsbsim.agent.agent import Agent
 from redcrl_jsbsim.agent.checkpoint import load_checkpoint, write_checkpoint
 from redcrl_jsbsim.agent.config import AgentConfig, apply_overrides
-from redcrl_jsbsim.agent.parts import build_curriculum, build_replay
+from redcrl_jsbsim.agent.parts import build_curriculum, build_replay, curriculum_factor
+from redcrl_jsbsim.agent.replay import MFTEReplay
+from redcrl_jsbsim.agent.replay.stage_switch import settle_successes
 from redcrl_jsbsim.agent.td3 import UpdateResult
 from redcrl_jsbsim.atomic import write_atomically
 from redcrl_jsbsim.errors import ConfigError
+from redcrl_jsbsim.runner.in_process import InProcessLearning
 from redcrl_jsbsim.runner.rollout import EpisodeObserver, EpisodeResult, EpisodeStart, env_for, run_episode
 from redcrl_jsbsim.runner.resume import check_run_fields
 from redcrl_jsbsim.runner.run_dir import RunDir
@@ -67,6 +70,10 @@ class Trainer:
                 raise ConfigError(sc.source, "reward.gamma", "below 1 for an agent without its own gamma: this "
                                   "scenario's shaping is undiscounted, so set the agent's (--set gamma=0.99)")
             config = dataclasses.replace(config, gamma=sc.reward.gamma)
+        if config.stage_switch == "relabel" and sc.reward.zero_terminal_potential:
+            self.env.close()
+            raise ConfigError(sc.source, "reward.zero_terminal_potential", "false with stage_switch: relabel (a "
+                              "relabelled success would keep the zeroed potential of a terminal step)")
         self.config = config
         self.scenario = str(Path(sc.source).resolve()) if sc.source is not None else str(scenario)
         """Absolute path of the scenario file, so a resumed run finds it from any working directory."""
@@ -82,6 +89,9 @@ class Trainer:
         self.replay = build_replay(config, obs_dim, act_dim)
         self.replay_rng = np.random.default_rng(replay_seeds(self.seed, seeding))
         self.curriculum = build_curriculum(config, sc)
+        self.success_bonus = sc.reward.basic.success
+        """R_b of a success: what ``stage_switch: relabel`` takes off a stale success."""
+        self._set_curriculum_factor()
         self.episode = 0
         """Episodes finished."""
         self.env_steps = 0
@@ -93,7 +103,7 @@ class Trainer:
         """Observers of the in-process episodes besides the learner (recorder, MAVLink link); closed with it."""
         self.worker_starts = 0
         """Rollout workers started over all sessions (each start gets its own seeds)."""
-        self._learning = _InProcessLearning(self)
+        self._learning = InProcessLearning(self)
         self._loss_sums = np.zeros(3)
         self._loss_counts = np.zeros(3)
 
@@ -115,11 +125,19 @@ class Trainer:
     def finish_episode(self, result: EpisodeResult, r_det: float, stage: int, version: int) -> EpisodeSummary:
         """Book a finished episode (from here or from a worker): curriculum outcome, noise schedule, count."""
         record = self.curriculum.record(result.success)
+        if record.switched:
+            self._set_curriculum_factor()
+        settle_successes(self.replay, self.curriculum.r_det, self.config.stage_switch, self.success_bonus)
         self.agent.noise.end_episode()
         self.episode += 1
         return EpisodeSummary(self.episode, result.episode_return, result.success, record.reported_success,
                               result.reason, result.steps, r_det, stage, self.curriculum.stage_dsr,
                               self.curriculum.reported_dsr, self.updates, self.wall_s, version)
+
+    def _set_curriculum_factor(self) -> None:
+        """MFTE's lambda for the current stage (``mfte_lambda_mode``); priorities evaluated from now on use it."""
+        if isinstance(self.replay, MFTEReplay):
+            self.replay.curriculum_factor = curriculum_factor(self.config, self.curriculum)
 
     def learning_due(self) -> bool:
         """Enough steps collected for updates (``learning_starts`` and one batch)."""
@@ -220,32 +238,6 @@ class Trainer:
         self.env.close()
         for observer in self.observers:
             observer.close()
-
-
-class _InProcessLearning:
-    """The trainer's observer in its own episodes: stores every step once and learns when an update is due."""
-
-    def __init__(self, trainer: Trainer) -> None:
-        self.trainer = trainer
-        self._obs: np.ndarray | None = None
-
-    def on_reset(self, env: Any, obs: np.ndarray, info: dict[str, Any], start: EpisodeStart) -> None:
-        self._obs = obs
-
-    def on_step(self, env: Any, action: np.ndarray, obs: np.ndarray, reward: float, terminated: bool,
-                truncated: bool, info: dict[str, Any]) -> None:
-        t = self.trainer
-        t.replay.add(self._obs, action, reward, obs, terminated, truncated)
-        t.env_steps += 1
-        if t.env_steps % t.config.update_every == 0:
-            t.learn()
-        self._obs = obs
-
-    def on_episode_end(self, env: Any, info: dict[str, Any]) -> None:
-        """Nothing left: every step was stored as it came."""
-
-    def close(self) -> None:
-        """Holds nothing open."""
 
 
 class EpisodeFeed(Protocol):

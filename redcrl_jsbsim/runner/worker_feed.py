@@ -100,7 +100,8 @@ class WorkerFeed:
                 break
             self._pending.extend(self.pool.poll(IDLE_WAIT_S))
         data = self._pending.popleft()
-        t.replay.add_episode(data.obs, data.actions, data.rewards, data.terminated, data.truncated)
+        t.replay.add_episode(data.obs, data.actions, data.rewards, data.terminated, data.truncated,
+                             success_distance_m=data.result.final_distance_m if data.result.success else None)
         t.env_steps += data.result.steps
         t.wall_s += time.perf_counter() - start
         summary = t.finish_episode(data.result, data.r_det, data.stage, data.version)

@@ -5,8 +5,9 @@ starved), sampled with P(i) = p_i^alpha / sum_k p_k^alpha and IS weights
 annealed like PER (:class:`PrioritizedReplay` supplies trees, weights, re-scoring).
 
 - f_LV(i) = exp(k1 (delta_i - lambda)) if delta_i <= lambda else exp(k2 (lambda - delta_i)),
-  delta_i = |TD error|, lambda = the curriculum factor (settable by the trainer);
-  it peaks at 1 for delta = lambda.
+  delta_i = |TD error|, lambda = the curriculum factor (settable by the trainer: with
+  ``AgentConfig.mfte_lambda_mode: stage`` it follows the ADT stage, see
+  :func:`redcrl_jsbsim.agent.parts.curriculum_factor`); it peaks at 1 for delta = lambda.
 - f_DV(i) = (N_max - N_i) / N_max, N_i = how often i was drawn (1 when N_max = 0).
 - f_IV(i) = (r_i - r_min) / (r_max - r_min) (the authors' code; 1 when r_max = r_min).
 
@@ -153,10 +154,17 @@ class MFTEReplay(PrioritizedReplay):
 
     def _on_activate(self, slot: int) -> None:
         self._counts[slot] = 0
+        self._widen(slot)
+        super()._on_activate(slot)
+
+    def _on_edit(self, slot: int) -> None:
+        self._widen(slot)
+        super()._on_edit(slot)
+
+    def _widen(self, slot: int) -> None:
         reward = float(self._reward[slot])
         self._r_min = min(self._r_min, reward)
         self._r_max = max(self._r_max, reward)
-        super()._on_activate(slot)
 
     def _refresh_globals(self, live: np.ndarray) -> None:
         self._n_max = int(self._counts[live].max())

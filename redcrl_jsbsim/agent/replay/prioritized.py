@@ -85,6 +85,9 @@ class PrioritizedReplay(SequenceReplay):
     def _on_deactivate(self, slot: int) -> None:
         self._mark_dirty(slot)
 
+    def _on_edit(self, slot: int) -> None:
+        self._mark_dirty(slot)  # its target changed: scored again as a new transition
+
     def _mark_dirty(self, slot: int) -> None:
         self._dirty.append(slot)
         if len(self._dirty) >= _MAX_DIRTY:

@@ -22,13 +22,12 @@ would reach back into an overwritten frame stops being sampleable at that moment
 (it is at most N_o - 2 steps from being overwritten itself).
 
 N-step returns. With ``n_step`` = n > 1 a sampled transition's reward is the
-discounted sum r_t + gamma r_t+1 + ... over up to n steps of its own episode,
-read from the following frames by index like the windows (nothing extra is
-stored). The sum stops early at the episode's end or at the newest stored step
-of an unfinished one; ``n_steps`` says how many steps it holds, the next windows
-end after the last of them, and ``terminated`` / ``truncated`` are that last
-step's flags, so the learner bootstraps with gamma ** n_steps unless the episode
-terminated inside the sum. n = 1 is the plain one-step transition.
+discounted sum over up to n steps of its own episode, read from the following
+frames by index (nothing extra is stored; :mod:`~redcrl_jsbsim.agent.replay.returns`).
+
+Stage switches. ``successes`` records where stored episodes ended in success and
+how far from the target; :mod:`~redcrl_jsbsim.agent.replay.stage_switch` relabels
+or retires the successes an ADT switch made stale.
 
 ``capacity`` counts frames, i.e. transitions plus one final observation per
 stored episode.
@@ -44,13 +43,15 @@ import numpy as np
 
 from redcrl_jsbsim.agent.history import gather_windows
 from redcrl_jsbsim.agent.replay.batch import SequenceBatch
+from redcrl_jsbsim.agent.replay.returns import n_step_returns
+from redcrl_jsbsim.agent.replay.stage_switch import StageSwitchEdits, SuccessLedger
 from redcrl_jsbsim.errors import ConfigError
 
 #: A TD-error callback for re-scoring: batch -> |TD| (or signed TD) per transition, shape (B,).
 TDErrorFn = Callable[[SequenceBatch], np.ndarray]
 
 
-class SequenceReplay:
+class SequenceReplay(StageSwitchEdits):
     """Uniform sampling over the stored transitions; the base of the prioritized samplers."""
 
     kind = "uniform"
@@ -86,6 +87,8 @@ class SequenceReplay:
         """True while the last frame written is the next observation of an unfinished episode."""
         self._episode_first = 0
         self._count = 0
+        self.successes = SuccessLedger()
+        """Where stored episodes ended in success, and at what distance (for ADT stage switches)."""
 
     # ------------------------------------------------------------------ writing
     def add(
@@ -96,8 +99,11 @@ class SequenceReplay:
         next_obs: np.ndarray,
         terminated: bool,
         truncated: bool,
+        *,
+        success_distance_m: float | None = None,
     ) -> None:
-        """Store one step. Call in episode order; a step after a terminated/truncated one starts a new episode."""
+        """Store one step. Call in episode order; a step after a terminated/truncated one starts a new episode.
+        ``success_distance_m``: the final distance to the target of a step that ended the episode in success."""
         obs = self._vector(obs, self.obs_dim, "obs")
         action = self._vector(action, self.act_dim, "action")
         next_obs = self._vector(next_obs, self.obs_dim, "next_obs")
@@ -105,6 +111,8 @@ class SequenceReplay:
                 and np.isfinite(next_obs).all()):
             raise ValueError(f"add(): obs, action, reward and next_obs must be finite, got {obs}, {action}, "
                              f"{reward!r}, {next_obs}")
+        if success_distance_m is not None and not (math.isfinite(success_distance_m) and success_distance_m >= 0):
+            raise ValueError(f"add(): success_distance_m must be a distance >= 0 (m), got {success_distance_m!r}")
         if self._open:
             if not (obs == self._obs[(self._head - 1) % self.capacity]).all():
                 raise ValueError(
@@ -121,13 +129,16 @@ class SequenceReplay:
         self._truncated[slot] = truncated
         self._write_frame(next_obs)
         self._open = not (terminated or truncated)
+        if terminated and success_distance_m is not None:
+            self.successes.record(self._head - 2, success_distance_m, self.oldest_position)
         self._set_sampleable(slot, True)
 
     def add_episode(self, obs: np.ndarray, actions: np.ndarray, rewards: np.ndarray, terminated: bool,
-                    truncated: bool) -> None:
+                    truncated: bool, *, success_distance_m: float | None = None) -> None:
         """Store a whole episode played elsewhere (a rollout worker): ``obs`` (T + 1, obs_dim) with the final
-        next observation, ``actions`` (T, act_dim), ``rewards`` (T,), the last step's flags. Episodes from
-        many sources arrive whole, so none is ever interleaved with another; an open episode is an error."""
+        next observation, ``actions`` (T, act_dim), ``rewards`` (T,), the last step's flags and, for a success,
+        the final distance. Episodes from many sources arrive whole, so none is ever interleaved with another;
+        an open episode is an error."""
         if self._open:
             raise ValueError("add_episode(): the last episode added step by step is still open")
         if not (len(obs) == len(actions) + 1 == len(rewards) + 1 >= 2) or not (terminated or truncated):
@@ -136,7 +147,7 @@ class SequenceReplay:
         last = len(actions) - 1
         for t in range(len(actions)):
             self.add(obs[t], actions[t], float(rewards[t]), obs[t + 1], terminated and t == last,
-                     truncated and t == last)
+                     truncated and t == last, success_distance_m=success_distance_m if t == last else None)
 
     @staticmethod
     def _vector(value: np.ndarray, dim: int, name: str) -> np.ndarray:
@@ -209,31 +220,12 @@ class SequenceReplay:
         newest = self._head - 1
         return newest - (newest - slots) % self.capacity
 
-    def _returns(self, slots: np.ndarray, position: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(n-step discounted reward, steps summed, position of the last step summed) per sampled transition;
-        n = 1 gives the stored reward itself (float32 -> float64 -> float32 is exact)."""
-        c = self.capacity
-        reward = self._reward[slots].astype(np.float64)
-        last = position.copy()
-        steps = np.ones(position.shape, dtype=np.int64)
-        going = ~(self._terminated[slots] | self._truncated[slots])
-        scale = 1.0
-        for k in range(1, self.n_step):
-            scale *= self.gamma  # type: ignore[operator]
-            step = position + k
-            going &= step <= self._head - 2  # the newest frame is always an observation, never a transition
-            s = step[going] % c
-            reward[going] += scale * self._reward[s]
-            last[going] = step[going]
-            steps[going] += 1
-            going[going] = ~(self._terminated[s] | self._truncated[s])
-        return reward.astype(np.float32), steps, last
-
     def _assemble(self, slots: np.ndarray, weights: np.ndarray) -> SequenceBatch:
         position = self._positions(slots)
         first = self._episode_start[slots]
         now = gather_windows(self._obs, self._action, position, first, self.history)
-        reward, steps, last = self._returns(slots, position)
+        reward, steps, last = n_step_returns(self._reward, self._terminated, self._truncated, position, self.n_step,
+                                             self.gamma, self._head)
         end = last % self.capacity
         nxt = gather_windows(self._obs, self._action, last + 1, first, self.history)
         return SequenceBatch(
@@ -293,6 +285,7 @@ class SequenceReplay:
         }
         for name in self._ARRAYS:
             state[name] = getattr(self, f"_{name}")[:filled].copy()
+        state.update(self.successes.state(self.oldest_position))
         return state
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
@@ -316,6 +309,7 @@ class SequenceReplay:
                 raise ConfigError(None, f"replay.{name}", f"shape {expected}, got {np.shape(state[name])}")
 
     def _restore(self, state: dict[str, Any]) -> None:
+        self.successes.load(state)  # first: it is the one part that can still refuse the state
         filled = min(int(state["head"]), self.capacity)
         for name in self._ARRAYS:
             target = getattr(self, f"_{name}")

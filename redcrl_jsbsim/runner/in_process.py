@@ -1,0 +1,44 @@
+"""The in-process learner: the trainer's observer in its own episodes (:meth:`Trainer.run_episode`).
+
+It stores every step once, with the final distance of a success (for ADT stage switches, see
+:mod:`redcrl_jsbsim.agent.replay.stage_switch`), and makes the updates due every ``update_every`` steps.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from redcrl_jsbsim.runner.rollout import EpisodeStart
+
+if TYPE_CHECKING:
+    from redcrl_jsbsim.runner.training import Trainer
+
+
+class InProcessLearning:
+    """The trainer's observer in its own episodes: stores every step once and learns when an update is due."""
+
+    def __init__(self, trainer: Trainer) -> None:
+        self.trainer = trainer
+        self._obs: np.ndarray | None = None
+
+    def on_reset(self, env: Any, obs: np.ndarray, info: dict[str, Any], start: EpisodeStart) -> None:
+        self._obs = obs
+
+    def on_step(self, env: Any, action: np.ndarray, obs: np.ndarray, reward: float, terminated: bool,
+                truncated: bool, info: dict[str, Any]) -> None:
+        t = self.trainer
+        success = terminated and info["reason"] == "success"
+        t.replay.add(self._obs, action, reward, obs, terminated, truncated,
+                     success_distance_m=info["distance_to_target_m"] if success else None)
+        t.env_steps += 1
+        if t.env_steps % t.config.update_every == 0:
+            t.learn()
+        self._obs = obs
+
+    def on_episode_end(self, env: Any, info: dict[str, Any]) -> None:
+        """Nothing left: every step was stored as it came."""
+
+    def close(self) -> None:
+        """Holds nothing open."""
