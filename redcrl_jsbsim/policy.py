@@ -8,6 +8,8 @@ like the checkpoints, and ``evaluate.py --checkpoint FILE`` takes it as it
 takes a run directory.
 
     python -m redcrl_jsbsim.policy runs/redcrl_lrgde_quick_seed0 policies/redcrl_lrgde_quick.pt
+    python -m redcrl_jsbsim.policy policies/redcrl_lrgde_quick.pt policies/redcrl_lrgde_default.pt \\
+        --for-scenario lrgde_default       # the same weights, shipped for the 100 km task (a transfer)
 
     import redcrl_jsbsim
     policy = redcrl_jsbsim.load_policy("policies/redcrl_lrgde_quick.pt")
@@ -31,24 +33,35 @@ from redcrl_jsbsim.validate import check_output_file
 from redcrl_jsbsim.scenario import load_scenario
 
 
-def policy_state(checkpoint: str | Path) -> dict[str, Any]:
-    """What a policy file holds, taken from a training checkpoint (a run directory or its .pt file)."""
-    state = load_checkpoint(checkpoint)
-    run, progress = state.get("run", {}), state.get("progress", {})
-    if "scenario" not in run or "seed" not in run:
-        raise ConfigError(checkpoint, "run", "the scenario and seed of the run (a checkpoint written by train.py)")
-    scenario = load_scenario(run["scenario"])
-    card = {"algo": state["algo"], "scenario": scenario.name, "scenario_sha256": run.get("scenario_sha256") or scenario.content_sha256(),
-            "aircraft": scenario.aircraft, "seed": int(run["seed"]), "episodes": int(progress.get("episode", 0)),
-            "env_steps": int(progress.get("env_steps", 0)), "wall_s": float(progress.get("wall_s", 0.0)),
-            "updates": int(state["agent"]["learner"]["updates"])}
-    return {"algo": state["algo"], "obs_dim": state["obs_dim"], "act_dim": state["act_dim"],
-            "config": state["config"], "actor": state["agent"]["learner"]["actor"], "card": card}
+def policy_state(checkpoint: str | Path, for_scenario: str | Path | None = None) -> dict[str, Any]:
+    """What a policy file holds, taken from a training checkpoint (a run directory or its .pt file) or from a
+    policy file. ``for_scenario``: the scenario the policy is shipped for when it is not the one it was trained
+    on (a transfer); the card then names it as ``scenario`` and the training scenario as ``trained_on``."""
+    state = load_checkpoint(checkpoint, policy_ok=True)
+    if state["format"] == POLICY_FORMAT:
+        out = {k: state[k] for k in ("algo", "obs_dim", "act_dim", "config", "actor")}
+        card = dict(state["card"])
+        card.setdefault("trained_on", card["scenario"])
+    else:
+        run, progress = state.get("run", {}), state.get("progress", {})
+        if "scenario" not in run or "seed" not in run:
+            raise ConfigError(checkpoint, "run", "the scenario and seed of the run (a checkpoint written by train.py)")
+        trained = load_scenario(run["scenario"])
+        card = {"algo": state["algo"], "scenario": trained.name, "trained_on": trained.name,
+                "scenario_sha256": run.get("scenario_sha256") or trained.content_sha256(),
+                "aircraft": trained.aircraft, "seed": int(run["seed"]), "episodes": int(progress.get("episode", 0)),
+                "env_steps": int(progress.get("env_steps", 0)), "wall_s": float(progress.get("wall_s", 0.0)),
+                "updates": int(state["agent"]["learner"]["updates"])}
+        out = {"algo": state["algo"], "obs_dim": state["obs_dim"], "act_dim": state["act_dim"],
+               "config": state["config"], "actor": state["agent"]["learner"]["actor"]}
+    if for_scenario is not None:
+        card["scenario"] = load_scenario(for_scenario).name
+    return {**out, "card": card}
 
 
-def export_policy(checkpoint: str | Path, out: str | Path) -> dict[str, Any]:
+def export_policy(checkpoint: str | Path, out: str | Path, for_scenario: str | Path | None = None) -> dict[str, Any]:
     """Write the policy file of ``checkpoint`` to ``out`` (atomically); returns its model card."""
-    state = policy_state(checkpoint)
+    state = policy_state(checkpoint, for_scenario)
     write_atomically(out, lambda f: write_checkpoint(f, state, kind=POLICY_FORMAT))
     return state["card"]
 
@@ -71,12 +84,15 @@ def load_policy(path: str | Path, device: str | torch.device = "cpu") -> Agent:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m redcrl_jsbsim.policy",
                                      description="Export a trained run's policy as a small weights-only file.")
-    parser.add_argument("checkpoint", help="a run directory, RUN_DIR/ckpt or a checkpoint .pt file")
+    parser.add_argument("checkpoint", help="a run directory, RUN_DIR/ckpt, a checkpoint .pt file or a policy file")
     parser.add_argument("out", type=Path, help="the policy file to write (e.g. policies/redcrl_lrgde_quick.pt)")
+    parser.add_argument("--for-scenario", metavar="SCENARIO",
+                        help="the scenario the policy is shipped for, when not the one it was trained on "
+                             "(the card keeps that one as trained_on), e.g. lrgde_default")
     args = parser.parse_args(argv)
     try:
         check_output_file(args.out, "out")
-        card = export_policy(args.checkpoint, args.out)
+        card = export_policy(args.checkpoint, args.out, args.for_scenario)
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

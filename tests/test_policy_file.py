@@ -72,3 +72,18 @@ def test_cli_errors_are_one_line_and_write_nothing(tmp_path: Path, capsys: pytes
     err = capsys.readouterr().err
     assert err.count("error: ") == 2 and "Traceback" not in err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_policy_reshipped_for_another_scenario_keeps_its_weights_and_names_both(run: Path, tmp_path: Path,
+                                                                                  capsys: pytest.CaptureFixture[str]
+                                                                                  ) -> None:
+    first, second = tmp_path / "p.pt", tmp_path / "q.pt"
+    export_policy(run, first)
+    assert main([str(first), str(second), "--for-scenario", "lrgde_default"]) == 0
+    card, raw_first, raw_second = read_card(second), torch.load(first), torch.load(second)
+    assert (card["scenario"], card["trained_on"]) == ("lrgde_default", "tiny_quick")
+    assert {k: v for k, v in card.items() if k not in ("scenario", "trained_on")} == \
+        {k: v for k, v in read_card(first).items() if k not in ("scenario", "trained_on")}
+    assert all(torch.equal(raw_first["actor"][k], raw_second["actor"][k]) for k in raw_first["actor"])
+    assert main([str(first), str(tmp_path / "r.pt"), "--for-scenario", "no_such_scenario"]) == 2
+    assert "no_such_scenario" in capsys.readouterr().err and not (tmp_path / "r.pt").exists()
