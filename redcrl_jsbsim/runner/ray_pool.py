@@ -98,9 +98,18 @@ class _Actor:
     def play(self, state: WorkerState | None) -> EpisodeData:
         return self.worker.play(state)
 
+    def pid(self) -> int:
+        return os.getpid()
+
 
 class RayPool:
-    """N Ray actors, one CPU each; same contract as runner.process_pool.ProcessPool."""
+    """N Ray actors, one CPU each; same contract as runner.process_pool.ProcessPool.
+
+    Each actor has ``DEPTH`` calls in flight, so it starts its next episode the moment one ends instead of
+    waiting for the driver to collect the result and call again (the local processes likewise play on while
+    their finished episode waits in the pipe); new weights ride on the next call made after ``publish``."""
+
+    DEPTH = 2
 
     def __init__(self, n: int, make_spec: Callable[[int], WorkerSpec], report: Callable[[str], None],
                  address: str | None = None) -> None:
@@ -111,51 +120,74 @@ class RayPool:
         self._report = report
         self._state_ref: Any = None
         self._actors: list[Any] = []
+        self._pids: list[int] = []
+        self._generation: list[int] = []
+        """How many times each slot's actor was replaced: calls of a replaced actor are dropped, not re-reported."""
         self._stale: list[bool] = []
-        self._calls: dict[Any, int] = {}
-        """In-flight play() call -> slot."""
+        self._calls: dict[Any, tuple[int, int]] = {}
+        """In-flight play() call -> (slot, generation)."""
         try:
             for slot in range(n):
                 self._actors.append(self._actor_class.remote(make_spec(slot)))
+                self._generation.append(0)
                 self._stale.append(True)
+            self._pids = ray.get([actor.pid.remote() for actor in self._actors])
         except BaseException:
             self.close()
             raise
+
+    def pids(self) -> list[int]:
+        """Process ids of the actors (on this machine for a local Ray)."""
+        return list(self._pids)
 
     def publish(self, state: WorkerState) -> None:
         self._state_ref = self._ray.put(state)
         self._stale = [True] * len(self._actors)
         for slot in range(len(self._actors)):
-            if slot not in self._calls.values():
-                self._submit(slot)
+            self._fill(slot)
 
-    def _submit(self, slot: int) -> None:
-        state = self._state_ref if self._stale[slot] else None
-        self._stale[slot] = False
-        self._calls[self._actors[slot].play.remote(state)] = slot
+    def _fill(self, slot: int) -> None:
+        """Calls to ``slot``'s actor until it has DEPTH in flight (none before the first publish)."""
+        if self._state_ref is None:
+            return
+        key = (slot, self._generation[slot])
+        for _ in range(self.DEPTH - sum(1 for k in self._calls.values() if k == key)):
+            state = self._state_ref if self._stale[slot] else None
+            self._stale[slot] = False
+            self._calls[self._actors[slot].play.remote(state)] = key
 
     def poll(self, timeout: float) -> list[EpisodeData]:
+        """The episodes finished so far, waiting up to ``timeout`` s for the first one."""
         if not self._calls:
             return []
-        ready, _ = self._ray.wait(list(self._calls), num_returns=len(self._calls), timeout=timeout)
+        refs = list(self._calls)
+        ready, rest = self._ray.wait(refs, num_returns=1, timeout=timeout)
+        if ready and rest:
+            ready += self._ray.wait(rest, num_returns=len(rest), timeout=0)[0]
         out = []
         for ref in ready:
-            slot = self._calls.pop(ref)
+            slot, generation = self._calls.pop(ref)
             try:
-                out.append(self._ray.get(ref))
+                episode = self._ray.get(ref)
             except self._ray.exceptions.RayActorError as exc:
-                self._replace(slot, exc)
+                if generation == self._generation[slot]:
+                    self._replace(slot, exc)
                 continue
-            self._submit(slot)
+            out.append(episode)
+            if generation == self._generation[slot]:
+                self._fill(slot)
         return out
 
     def _replace(self, slot: int, exc: Exception) -> None:
         self._ray.kill(self._actors[slot], no_restart=True)
-        self._actors[slot] = self._actor_class.remote(self._make_spec(slot))
+        old = self._pids[slot]
+        self._actors[slot] = actor = self._actor_class.remote(self._make_spec(slot))
+        self._pids[slot] = self._ray.get(actor.pid.remote())
+        self._generation[slot] += 1
         self._stale[slot] = True
-        self._submit(slot)
-        self._report(f"rollout worker {slot} (Ray actor) died ({type(exc).__name__}); its unfinished episode is "
-                     f"lost; started a new actor in its place")
+        self._fill(slot)
+        self._report(f"rollout worker {slot} (Ray actor, pid {old}) died ({type(exc).__name__}); its unfinished episode is "
+                     f"lost; started a new actor (pid {self._pids[slot]}) in its place")
 
     def close(self) -> None:
         for actor in self._actors:
