@@ -3,9 +3,7 @@
 The command lives in :mod:`redcrl_jsbsim.commands.evaluate`.
 """
 
-import sys
-
-from redcrl_jsbsim.commands.evaluate import main
+from redcrl_jsbsim.commands.evaluate import cli, main  # noqa: F401 (main: for callers that import the script)
 
 if __name__ == "__main__":
-    sys.exit(main())
+    cli()

@@ -1,4 +1,4 @@
-"""Argument types shared by the command-line scripts (train.py, evaluate.py, replay)."""
+"""Argument types and the process entry shared by the command-line scripts (train.py, evaluate.py, replay, sweep)."""
 
 from __future__ import annotations
 
@@ -13,16 +13,18 @@ from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.validate import check_seed
 
 
-def exit_with(main: Callable[[], int]) -> NoReturn:
-    """A command's process entry: exit with ``main()``'s status. Once it has returned the process only exits, so
-    a late Ctrl-C (the second of two, arriving as an aborted run returns 130) must not turn into a
-    KeyboardInterrupt at exit (status -2)."""
-    try:
-        code = main()
-        signal.signal(signal.SIGINT, signal.SIG_IGN)
-    except KeyboardInterrupt:
-        code = 130
-    sys.exit(code)
+def process_entry(main: Callable[[], int]) -> Callable[[], NoReturn]:
+    """A command's process entry (console script, ``python -m``, the checkout's scripts): exit with ``main()``'s
+    status. Once it has returned the process only exits, so a late Ctrl-C (the second of two, arriving as an
+    interrupted command returns 130) must not turn into a KeyboardInterrupt at exit (status -2)."""
+    def run() -> NoReturn:
+        try:
+            code = main()
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+        except KeyboardInterrupt:
+            code = 130
+        sys.exit(code)
+    return run
 
 
 def add_version(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:

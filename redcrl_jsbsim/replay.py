@@ -17,7 +17,7 @@ import argparse
 import os
 import sys
 
-from redcrl_jsbsim.cli import add_version
+from redcrl_jsbsim.cli import add_version, process_entry
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.export.acmi import TEXT_SUFFIX, ZIP_SUFFIX, write_acmi
 from redcrl_jsbsim.export.recording import Recording, load_recording
@@ -124,5 +124,8 @@ def main(argv: list[str] | None = None, prog: str | None = None) -> int:
         return 2
 
 
+cli = process_entry(main)
+"""The ``redcrl-replay`` entry."""
+
 if __name__ == "__main__":
-    sys.exit(main(prog="python -m redcrl_jsbsim.replay"))
+    process_entry(lambda: main(prog="python -m redcrl_jsbsim.replay"))()

@@ -26,7 +26,7 @@ import gymnasium as gym
 
 from redcrl_jsbsim.agent.agent import Agent, resolve_device, set_cpu_threads
 from redcrl_jsbsim.atomic import write_atomically
-from redcrl_jsbsim.cli import add_version, non_negative_int, positive_float, positive_int, seed
+from redcrl_jsbsim.cli import add_version, non_negative_int, positive_float, positive_int, process_entry, seed
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.guidance import RandomPolicy, ScriptedGuidance
 from redcrl_jsbsim.paths import RUNS_DIR
@@ -254,5 +254,8 @@ def main(argv: list[str] | None = None) -> int:
     return 0
 
 
+cli = process_entry(main)
+"""The ``redcrl-evaluate`` / ``evaluate.py`` entry."""
+
 if __name__ == "__main__":
-    sys.exit(main())
+    cli()

@@ -27,7 +27,7 @@ from redcrl_jsbsim.agent.agent import resolve_device
 from redcrl_jsbsim.agent.checkpoint import load_checkpoint
 from redcrl_jsbsim.agent.config import apply_overrides
 from redcrl_jsbsim.agent.presets import PRESETS, make_config
-from redcrl_jsbsim.cli import add_version, non_negative_int, positive_float, positive_int
+from redcrl_jsbsim.cli import add_version, non_negative_int, positive_float, positive_int, process_entry
 from redcrl_jsbsim.commands.rollout_options import add_worker_arguments, backend_session, check_worker_arguments
 from redcrl_jsbsim.commands.train import parse_set
 from redcrl_jsbsim.errors import ConfigError
@@ -217,5 +217,8 @@ def sweep(args: argparse.Namespace, seeds: list[int]) -> str | None:
     return f"{text}\nwrote {md} and {png}"
 
 
+cli = process_entry(main)
+"""The ``python -m redcrl_jsbsim.sweep`` entry."""
+
 if __name__ == "__main__":
-    sys.exit(main())
+    cli()

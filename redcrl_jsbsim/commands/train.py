@@ -28,7 +28,7 @@ from redcrl_jsbsim.agent.checkpoint import load_checkpoint
 from redcrl_jsbsim.agent.config import AgentConfig, apply_overrides
 from redcrl_jsbsim.agent.presets import PRESETS, make_config
 from redcrl_jsbsim.atomic import remove_stale_temps
-from redcrl_jsbsim.cli import add_version, exit_with, positive_float, positive_int, seed
+from redcrl_jsbsim.cli import add_version, positive_float, positive_int, process_entry, seed
 from redcrl_jsbsim.commands.rollout_options import (
     add_rollout_arguments, attach_observers, backend_session, check_rollout_arguments, open_feed,
 )
@@ -230,10 +230,8 @@ def _train(args: argparse.Namespace) -> int:
     return 130 if status == "interrupted" else 0
 
 
-def cli() -> None:
-    """The ``redcrl-train`` / ``train.py`` entry."""
-    exit_with(main)
-
+cli = process_entry(main)
+"""The ``redcrl-train`` / ``train.py`` entry."""
 
 if __name__ == "__main__":
     cli()
