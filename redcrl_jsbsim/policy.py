@@ -51,7 +51,8 @@ def policy_state(checkpoint: str | Path, for_scenario: str | Path | None = None)
                 "scenario_sha256": run.get("scenario_sha256") or trained.content_sha256(),
                 "aircraft": trained.aircraft, "seed": int(run["seed"]), "episodes": int(progress.get("episode", 0)),
                 "env_steps": int(progress.get("env_steps", 0)), "wall_s": float(progress.get("wall_s", 0.0)),
-                "updates": int(state["agent"]["learner"]["updates"])}
+                "updates": int(state["agent"]["learner"]["updates"]),
+                **({"init_from": run["init_from"]} if run.get("init_from") else {})}
         out = {"algo": state["algo"], "obs_dim": state["obs_dim"], "act_dim": state["act_dim"],
                "config": state["config"], "actor": state["agent"]["learner"]["actor"]}
     if for_scenario is not None:

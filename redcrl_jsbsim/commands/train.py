@@ -4,6 +4,7 @@
     python train.py --config paper --algo redcrl --scenario lrgde_paper --seed 1  # configs/paper.yaml; flags override it
     python train.py --resume runs/redcrl_lrgde_quick_seed0 --episodes 600    # continue where it stopped
     python train.py --algo td3 --episodes 1000 --max-minutes 15              # a wall-time budget
+    python train.py --algo redcrl --init-from runs/redcrl_lrgde_quick_seed0 --set lr_actor=3e-5  # fine-tune
 
 A config file (YAML or JSON) holds run keys (algo, scenario, episodes, seed,
 device) and any hyper-parameter of redcrl_jsbsim/agent/config.py; flags
@@ -38,10 +39,11 @@ from redcrl_jsbsim.runner.metrics import training_metrics
 from redcrl_jsbsim.runner.resume import check_matches, check_run_fields, read_episode_rows, read_run_config
 from redcrl_jsbsim.runner.run_dir import RunDir, check_new_run_dir, default_run_dir
 from redcrl_jsbsim.runner.training import Trainer, train
+from redcrl_jsbsim.runner.warm_start import init_networks
 from redcrl_jsbsim.safe_yaml import parse_yaml, read_mapping
 from redcrl_jsbsim.validate import check_seed
 
-RUN_KEYS = ("algo", "scenario", "episodes", "seed", "device")
+RUN_KEYS = ("algo", "scenario", "episodes", "seed", "device", "init_from")
 DEVICES = ("auto", "cpu", "cuda")
 MAX_EPISODES = 10**9
 DEFAULTS: dict[str, Any] = {"scenario": "lrgde_quick", "episodes": 500, "seed": 0, "device": "auto"}
@@ -61,6 +63,10 @@ def build_parser() -> argparse.ArgumentParser:
                         help="override one hyper-parameter (repeatable), e.g. --set batch_size=64")
     parser.add_argument("--resume", type=Path, metavar="RUN_DIR", help="continue the run in RUN_DIR from its checkpoint")
     parser.add_argument("--run-dir", type=Path, help="directory of a new run (default: runs/<algo>_<scenario>_seed<S>)")
+    parser.add_argument("--init-from", metavar="SRC",
+                        help="start the new run's networks from SRC: a run directory or checkpoint (actor, critics, "
+                             "targets) or a policy file (actor only); replay, optimisers, curriculum and noise start "
+                             "fresh (fine-tuning, transfer)")
     parser.add_argument("--device", choices=DEVICES, help="auto = CUDA when present (default)")
     parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     add_rollout_arguments(parser)
@@ -102,6 +108,8 @@ def check_run_keys(run: dict[str, Any], source: Path | None) -> None:
     check_seed(run["seed"], source)
     if not isinstance(run["scenario"], str) or not run["scenario"]:
         raise ConfigError(source, "scenario", f"a scenario file or name, got {run['scenario']!r}")
+    if not isinstance(run.get("init_from", ""), str):
+        raise ConfigError(source, "init_from", f"a checkpoint or policy file, got {run['init_from']!r}")
     if run["device"] not in DEVICES:
         raise ConfigError(source, "device", f"one of {', '.join(DEVICES)}, got {run['device']!r}")
 
@@ -128,11 +136,13 @@ def _new_run(args: argparse.Namespace) -> tuple[Trainer, RunDir, int]:
         check_new_run_dir(path)  # before the env is built: a bad --run-dir costs nothing
     trainer = Trainer(config, run["scenario"], run["seed"], device)
     try:
+        _warm_start(trainer, run.get("init_from"))
         path = path or default_run_dir(RUNS_DIR, config.algo, trainer.env.unwrapped.scenario.name, run["seed"])
         check_new_run_dir(path)
         run_dir = RunDir(path)
         resolved = {"algo": config.algo, "scenario": trainer.scenario, "episodes": run["episodes"],
-                    "seed": run["seed"], "device": str(run["device"]), **trainer.config.to_dict()}
+                    "seed": run["seed"], "device": str(run["device"]),
+                    **({"init_from": trainer.init_from} if trainer.init_from else {}), **trainer.config.to_dict()}
         run_dir.create(resolved)
     except BaseException:
         trainer.close()
@@ -140,8 +150,16 @@ def _new_run(args: argparse.Namespace) -> tuple[Trainer, RunDir, int]:
     return trainer, run_dir, int(run["episodes"])
 
 
+def _warm_start(trainer: Trainer, source: str | None) -> None:
+    """``--init-from``: the new run's networks from ``source`` (:mod:`~redcrl_jsbsim.runner.warm_start`)."""
+    if source:
+        agent = trainer.agent
+        trainer.init_from = init_networks(agent.learner, trainer.config, source, agent.obs_dim, agent.act_dim)
+
+
 def _resumed_run(args: argparse.Namespace) -> tuple[Trainer, RunDir, int]:
-    changed = [f"--{k.replace('_', '-')}" for k in ("config", "scenario", "seed", "run_dir") if getattr(args, k)]
+    changed = [f"--{k.replace('_', '-')}" for k in ("config", "scenario", "seed", "run_dir", "init_from")
+               if getattr(args, k)]
     if args.overrides:
         changed.append("--set")
     if changed:
@@ -168,6 +186,11 @@ def _resumed_run(args: argparse.Namespace) -> tuple[Trainer, RunDir, int]:
             raise ConfigError(ckpt, None, f"the checkpoint of the {len(rows)} episodes in {run_dir.csv_file} (missing)")
         hyper = apply_overrides(AgentConfig(), _hyper_parameters(config), run_dir.config_file)
         trainer = Trainer(hyper, config["scenario"], config["seed"], device)
+        try:
+            _warm_start(trainer, config.get("init_from"))
+        except BaseException:
+            trainer.close()
+            raise
     try:
         if args.episodes:
             run_dir.write_config({**config, "episodes": episodes})

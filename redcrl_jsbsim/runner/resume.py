@@ -43,6 +43,8 @@ def check_run_fields(state: dict[str, Any], path: Path) -> dict[str, Any]:
     if isinstance(seeding, bool) or not isinstance(seeding, int) or seeding not in SCHEMES:
         raise ConfigError(path, "run.seeding", f"a seeding scheme of this version ({' or '.join(map(str, SCHEMES))}), "
                                                f"got {seeding!r}")
+    if not isinstance(run.get("init_from", ""), str):
+        raise ConfigError(path, "run.init_from", f"the file the networks started from, got {run['init_from']!r}")
     progress = state.get("progress")
     if not isinstance(progress, dict):
         raise ConfigError(path, "progress", "the episode, step and wall-time counters (incomplete checkpoint)")

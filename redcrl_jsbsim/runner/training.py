@@ -82,6 +82,8 @@ class Trainer:
         self.seed = int(seed)
         self.seeding = seeding
         """The seeding scheme (:mod:`~redcrl_jsbsim.runner.seeding`): the current one, or a resumed run's own."""
+        self.init_from: str | None = None
+        """The checkpoint or policy file the networks started from (:mod:`~redcrl_jsbsim.runner.warm_start`)."""
         obs_dim = self.env.observation_space.shape[0]
         act_dim = self.env.action_space.shape[0]
         self.agent = Agent(config, obs_dim, act_dim, device, agent_seeds(self.seed, seeding))
@@ -182,7 +184,7 @@ class Trainer:
             "replay_rng": self.replay_rng.bit_generator.state,
             "curriculum": self.curriculum.state_dict(),
             "run": {"scenario": self.scenario, "scenario_sha256": self.scenario_sha256, "seed": self.seed,
-                    "seeding": self.seeding},
+                    "seeding": self.seeding, **({"init_from": self.init_from} if self.init_from else {})},
             "progress": {"episode": self.episode, "env_steps": self.env_steps, "wall_s": self.wall_s,
                          "worker_starts": self.worker_starts},
             "torch_rng": torch.get_rng_state(),
@@ -232,6 +234,7 @@ class Trainer:
             raise ConfigError(path, "obs_dim", f"{trainer.agent.obs_dim} (this environment's observation size), "
                                                f"but the checkpoint has {state['obs_dim']}")
         trainer.load_state_dict(state, path)
+        trainer.init_from = run.get("init_from")
         return trainer
 
     def close(self) -> None:
