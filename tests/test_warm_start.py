@@ -1,6 +1,7 @@
 """``train.py --init-from``: a new run starts from another run's networks (a checkpoint: actor, critics and
-targets; a policy file: the actor), with its own replay, optimisers and seeds; bad sources exit 2 and write
-nothing; the start is recorded in config.yaml, the checkpoint and an exported policy's card."""
+targets; a policy file: the actor), with its own replay (or, with ``--init-replay``, the source's), optimisers
+and seeds; bad sources exit 2 and write nothing; the start is recorded in config.yaml, the checkpoint and an
+exported policy's card."""
 
 from __future__ import annotations
 
@@ -71,7 +72,21 @@ def test_then_it_learns_from_there(source: Path, tmp_path: Path) -> None:
     assert ours["updates"] > 0 and not _same(ours["actor"], theirs["actor"])
 
 
-@pytest.mark.parametrize("problem", ["absent", "shape", "resume"])
+def test_init_replay_starts_from_the_sources_buffer(source: Path, tmp_path: Path) -> None:
+    run, fresh = tmp_path / "tuned", tmp_path / "fresh"
+    flags = ("--episodes", "1", "--seed", "5", "--set", "learning_starts=100000", "--init-from", str(source))
+    assert _train(*flags, "--init-replay", "--run-dir", str(run)) == 0
+    assert _train(*flags, "--run-dir", str(fresh)) == 0
+    theirs, ours, empty = (load_checkpoint(p)["replay"] for p in (source, run, fresh))
+    n = theirs["head"]
+    assert n > 0 and ours["head"] > n and empty["head"] == ours["head"] - n  # the source's, then this run's episode
+    for name in ("obs", "action", "reward", "terminated"):
+        assert (ours[name][:n] == theirs[name][:n]).all(), name
+    assert RunDir(run).read_config()["init_replay"] is True
+
+
+@pytest.mark.parametrize("problem", ["absent", "shape", "resume", "replay_of_a_policy", "replay_alone",
+                                     "replay_layout"])
 def test_a_bad_init_from_exits_2_and_writes_nothing(problem: str, source: Path, tmp_path: Path,
                                                      capsys: pytest.CaptureFixture[str]) -> None:
     run = tmp_path / "run"
@@ -80,11 +95,20 @@ def test_a_bad_init_from_exits_2_and_writes_nothing(problem: str, source: Path, 
     elif problem == "shape":
         code = _train("--episodes", "1", "--run-dir", str(run), "--init-from", str(source),
                       "--set", "lstm_hidden=4")
+    elif problem == "replay_of_a_policy":
+        export_policy(source, tmp_path / "p.pt")
+        code = _train("--episodes", "1", "--run-dir", str(run), "--init-from", str(tmp_path / "p.pt"), "--init-replay")
+    elif problem == "replay_alone":
+        code = _train("--episodes", "1", "--run-dir", str(run), "--init-replay")
+    elif problem == "replay_layout":
+        code = _train("--episodes", "1", "--run-dir", str(run), "--init-from", str(source), "--init-replay",
+                      "--set", "n_step=3")
     else:
         before = checkpoint_path(source).read_bytes()
         code = load_script("train").main(["--resume", str(source), "--init-from", str(source), "--no-progress"])
         assert checkpoint_path(source).read_bytes() == before
     err = capsys.readouterr().err
     assert code == 2 and "Traceback" not in err and not run.exists()
-    expected = {"absent": "nothing.pt", "shape": "config.lstm_hidden", "resume": "--init-from"}[problem]
+    expected = {"absent": "nothing.pt", "shape": "config.lstm_hidden", "resume": "--init-from",
+                "replay_of_a_policy": "replay", "replay_alone": "init_replay", "replay_layout": "config.n_step"}[problem]
     assert expected in err, err

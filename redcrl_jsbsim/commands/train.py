@@ -39,11 +39,11 @@ from redcrl_jsbsim.runner.metrics import training_metrics
 from redcrl_jsbsim.runner.resume import check_matches, check_run_fields, read_episode_rows, read_run_config
 from redcrl_jsbsim.runner.run_dir import RunDir, check_new_run_dir, default_run_dir
 from redcrl_jsbsim.runner.training import Trainer, train
-from redcrl_jsbsim.runner.warm_start import init_networks
+from redcrl_jsbsim.runner.warm_start import warm_start
 from redcrl_jsbsim.safe_yaml import parse_yaml, read_mapping
 from redcrl_jsbsim.validate import check_seed
 
-RUN_KEYS = ("algo", "scenario", "episodes", "seed", "device", "init_from")
+RUN_KEYS = ("algo", "scenario", "episodes", "seed", "device", "init_from", "init_replay")
 DEVICES = ("auto", "cpu", "cuda")
 MAX_EPISODES = 10**9
 DEFAULTS: dict[str, Any] = {"scenario": "lrgde_quick", "episodes": 500, "seed": 0, "device": "auto"}
@@ -67,6 +67,8 @@ def build_parser() -> argparse.ArgumentParser:
                         help="start the new run's networks from SRC: a run directory or checkpoint (actor, critics, "
                              "targets) or a policy file (actor only); replay, optimisers, curriculum and noise start "
                              "fresh (fine-tuning, transfer)")
+    parser.add_argument("--init-replay", action="store_true", default=None,
+                        help="with --init-from a run's checkpoint: also start from its replay buffer and priorities")
     parser.add_argument("--device", choices=DEVICES, help="auto = CUDA when present (default)")
     parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     add_rollout_arguments(parser)
@@ -110,6 +112,10 @@ def check_run_keys(run: dict[str, Any], source: Path | None) -> None:
         raise ConfigError(source, "scenario", f"a scenario file or name, got {run['scenario']!r}")
     if not isinstance(run.get("init_from", ""), str):
         raise ConfigError(source, "init_from", f"a checkpoint or policy file, got {run['init_from']!r}")
+    replay = run.get("init_replay")
+    if not (replay is None or isinstance(replay, bool)) or (replay and not run.get("init_from")):
+        raise ConfigError(source, "init_replay", f"true or false, and true only with init_from (--init-from), "
+                                                 f"got {run.get('init_replay')!r}")
     if run["device"] not in DEVICES:
         raise ConfigError(source, "device", f"one of {', '.join(DEVICES)}, got {run['device']!r}")
 
@@ -136,13 +142,13 @@ def _new_run(args: argparse.Namespace) -> tuple[Trainer, RunDir, int]:
         check_new_run_dir(path)  # before the env is built: a bad --run-dir costs nothing
     trainer = Trainer(config, run["scenario"], run["seed"], device)
     try:
-        _warm_start(trainer, run.get("init_from"))
+        _warm_start(trainer, run)
         path = path or default_run_dir(RUNS_DIR, config.algo, trainer.env.unwrapped.scenario.name, run["seed"])
         check_new_run_dir(path)
         run_dir = RunDir(path)
         resolved = {"algo": config.algo, "scenario": trainer.scenario, "episodes": run["episodes"],
                     "seed": run["seed"], "device": str(run["device"]),
-                    **({"init_from": trainer.init_from} if trainer.init_from else {}), **trainer.config.to_dict()}
+                    **_warm_start_keys(trainer, run), **trainer.config.to_dict()}
         run_dir.create(resolved)
     except BaseException:
         trainer.close()
@@ -150,16 +156,23 @@ def _new_run(args: argparse.Namespace) -> tuple[Trainer, RunDir, int]:
     return trainer, run_dir, int(run["episodes"])
 
 
-def _warm_start(trainer: Trainer, source: str | None) -> None:
-    """``--init-from``: the new run's networks from ``source`` (:mod:`~redcrl_jsbsim.runner.warm_start`)."""
-    if source:
-        agent = trainer.agent
-        trainer.init_from = init_networks(agent.learner, trainer.config, source, agent.obs_dim, agent.act_dim)
+def _warm_start(trainer: Trainer, run: dict[str, Any]) -> None:
+    """``--init-from`` (and ``--init-replay``): the new run starts from another run's networks and buffer
+    (:mod:`~redcrl_jsbsim.runner.warm_start`)."""
+    if run.get("init_from"):
+        trainer.init_from = warm_start(trainer, run["init_from"], bool(run.get("init_replay")))
+
+
+def _warm_start_keys(trainer: Trainer, run: dict[str, Any]) -> dict[str, Any]:
+    """What config.yaml records of a warm start (the resolved source file)."""
+    if not trainer.init_from:
+        return {}
+    return {"init_from": trainer.init_from, "init_replay": bool(run.get("init_replay"))}
 
 
 def _resumed_run(args: argparse.Namespace) -> tuple[Trainer, RunDir, int]:
-    changed = [f"--{k.replace('_', '-')}" for k in ("config", "scenario", "seed", "run_dir", "init_from")
-               if getattr(args, k)]
+    changed = [f"--{k.replace('_', '-')}" for k in ("config", "scenario", "seed", "run_dir", "init_from",
+                                                    "init_replay") if getattr(args, k)]
     if args.overrides:
         changed.append("--set")
     if changed:
@@ -187,7 +200,7 @@ def _resumed_run(args: argparse.Namespace) -> tuple[Trainer, RunDir, int]:
         hyper = apply_overrides(AgentConfig(), _hyper_parameters(config), run_dir.config_file)
         trainer = Trainer(hyper, config["scenario"], config["seed"], device)
         try:
-            _warm_start(trainer, config.get("init_from"))
+            _warm_start(trainer, config)
         except BaseException:
             trainer.close()
             raise

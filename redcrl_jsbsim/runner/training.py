@@ -93,7 +93,7 @@ class Trainer:
         self.curriculum = build_curriculum(config, sc)
         self.success_bonus = sc.reward.basic.success
         """R_b of a success: what ``stage_switch: relabel`` takes off a stale success."""
-        self._set_curriculum_factor()
+        self.reset_curriculum_factor()
         self.episode = 0
         """Episodes finished."""
         self.env_steps = 0
@@ -128,7 +128,7 @@ class Trainer:
         """Book a finished episode (from here or from a worker): curriculum outcome, noise schedule, count."""
         record = self.curriculum.record(result.success)
         if record.switched:
-            self._set_curriculum_factor()
+            self.reset_curriculum_factor()
         settle_successes(self.replay, self.curriculum.r_det, self.config.stage_switch, self.success_bonus)
         self.agent.noise.end_episode()
         self.episode += 1
@@ -136,7 +136,7 @@ class Trainer:
                               result.reason, result.steps, r_det, stage, self.curriculum.stage_dsr,
                               self.curriculum.reported_dsr, self.updates, self.wall_s, version)
 
-    def _set_curriculum_factor(self) -> None:
+    def reset_curriculum_factor(self) -> None:
         """MFTE's lambda for the current stage (``mfte_lambda_mode``); priorities evaluated from now on use it."""
         if isinstance(self.replay, MFTEReplay):
             self.replay.curriculum_factor = curriculum_factor(self.config, self.curriculum)
