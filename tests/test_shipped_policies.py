@@ -5,14 +5,17 @@ it succeeds far more often than a random policy does (5 % on lrgde_quick over 10
 
 from __future__ import annotations
 
+import functools
+
 import gymnasium as gym
 import pytest
 
 import redcrl_jsbsim
-from agent_support import one_torch_thread
 from redcrl_jsbsim.paths import POLICIES_DIR
 from redcrl_jsbsim.policy import read_card
-from redcrl_jsbsim.runner.evaluation import run_episodes, summarize
+from redcrl_jsbsim.runner.evaluation import summarize
+from redcrl_jsbsim.runner.parallel_eval import iter_parallel_episodes
+from redcrl_jsbsim.runner.rollout import Policy
 
 SHIPPED = sorted(p.stem for p in POLICIES_DIR.glob("*.pt"))
 SEEDS = 20
@@ -27,11 +30,19 @@ def test_the_promised_policies_are_shipped() -> None:
 def test_shipped_policy_beats_chance_on_fixed_unseen_seeds(name: str) -> None:
     card = read_card(POLICIES_DIR / f"{name}.pt")
     assert name == f"{card['algo']}_{card['scenario']}"
-    policy = redcrl_jsbsim.load_policy(name)  # by name, from the installed / checkout policies folder
-    env = gym.make(redcrl_jsbsim.ENV_ID, scenario=card["scenario"], aircraft=card["aircraft"])
-    try:
-        with one_torch_thread():  # as evaluate.py acts; two threads on two busy cores ran ~5x slower
-            summary = summarize(run_episodes(env, policy, SEEDS, seed=5000, progress=False))
-    finally:
-        env.close()
+    # By name, from the installed / checkout policies folder; the 20 episodes on two worker processes (one torch
+    # thread each, as evaluate.py --workers 2 plays them: the same episodes as in one process), so the 100 km
+    # policy's ~78,000 decisions take half the wall time on two cores.
+    make_env = functools.partial(_env, card["scenario"], card["aircraft"])
+    results = list(iter_parallel_episodes(make_env, functools.partial(_policy, name), SEEDS, 5000, None, 2))
+    summary = summarize(results)
+    assert [r.seed for r in results] == list(range(5000, 5000 + SEEDS))
     assert summary.successes >= MIN_SUCCESSES, summary
+
+
+def _env(scenario: str, aircraft: str) -> gym.Env:
+    return gym.make(redcrl_jsbsim.ENV_ID, scenario=scenario, aircraft=aircraft)
+
+
+def _policy(name: str, env: gym.Env) -> Policy:
+    return redcrl_jsbsim.load_policy(name)
