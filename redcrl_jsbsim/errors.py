@@ -1,8 +1,10 @@
-"""One exception type for every user-facing configuration or input problem.
+"""The errors a user sees as one line, never as a traceback.
 
-Callers (CLIs) catch :class:`ConfigError` and print its message without a
-traceback; the message always names the source (file), the field and what was
-expected, so the user can fix the input without reading our code.
+:class:`ConfigError` is every configuration or input problem: callers (CLIs)
+catch it, print its message and exit with status 2; the message always names
+the source (file), the field and what was expected, so the user can fix the
+input without reading our code. :class:`WorkerFailure` is worker processes that
+kept dying (status 1): the work is sound, the machine or a native library is not.
 """
 
 from __future__ import annotations
@@ -19,3 +21,7 @@ class ConfigError(ValueError):
         self.expected = expected
         where = ": ".join(part for part in (self.source, self.field) if part)
         super().__init__(f"{where}: {expected}" if where else expected)
+
+
+class WorkerFailure(RuntimeError):
+    """Worker processes kept dying: the same work ended its process too many times in a row."""

@@ -15,6 +15,7 @@ import pytest
 import torch
 
 from agent_support import SMALL, TINY, load_script, run_cli, set_flags
+from process_support import alive, children_of
 from redcrl_jsbsim.agent.checkpoint import load_checkpoint
 from redcrl_jsbsim.agent.presets import make_config
 from redcrl_jsbsim.commands import sweep
@@ -24,7 +25,6 @@ from redcrl_jsbsim.runner.run_dir import RunDir
 from redcrl_jsbsim.runner.training import Trainer, train
 from redcrl_jsbsim.runner.worker_feed import WorkerFeed
 from test_sweep import sweep_twice
-from test_workers import alive, children_of
 
 ray = pytest.importorskip("ray")  # in [dev]; the import is the only thing skipped without it
 ray_pool = pytest.importorskip("redcrl_jsbsim.runner.ray_pool")

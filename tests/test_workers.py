@@ -13,6 +13,7 @@ import pytest
 import torch
 
 from agent_support import SMALL, TINY, load_script, set_flags
+from process_support import alive, children_of
 from redcrl_jsbsim.agent.checkpoint import load_checkpoint
 from redcrl_jsbsim.agent.presets import make_config
 from redcrl_jsbsim.export.recording import load_recording
@@ -26,35 +27,6 @@ from redcrl_jsbsim.runner.worker_feed import WorkerFeed
 train_py = load_script("train")
 evaluate_py = load_script("evaluate")
 FAST = {**SMALL, "sync_every": 5}
-
-
-def children_of(pid: int, trackers: bool = False) -> set[int]:
-    """Live (not zombie) processes whose parent is ``pid``, from the process table; multiprocessing's
-    resource tracker (one per parent, it ends with it) only when ``trackers``."""
-    found = set()
-    for entry in Path("/proc").iterdir():
-        if entry.name.isdigit():
-            try:
-                fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
-                tracker = b"resource_tracker" in (entry / "cmdline").read_bytes()
-            except OSError:
-                continue
-            if int(fields[1]) == pid and fields[0] != "Z" and (trackers or not tracker):
-                found.add(int(entry.name))
-    return found
-
-
-def alive(pids: set[int], wait_s: float = 10.0) -> set[int]:
-    """Those of ``pids`` still running (neither gone nor zombies) after up to ``wait_s`` s."""
-    def running(p: int) -> bool:
-        try:
-            return Path(f"/proc/{p}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
-        except OSError:
-            return False
-    deadline = time.monotonic() + wait_s
-    while any(running(p) for p in pids) and time.monotonic() < deadline:
-        time.sleep(0.1)
-    return {p for p in pids if running(p)}
 
 
 def test_two_workers_train_a_few_episodes_and_write_a_checkpoint(tmp_path: Path) -> None:

@@ -27,7 +27,7 @@ import gymnasium as gym
 from redcrl_jsbsim.agent.agent import Agent, resolve_device, set_cpu_threads
 from redcrl_jsbsim.atomic import write_atomically
 from redcrl_jsbsim.cli import add_version, non_negative_int, positive_float, positive_int, process_entry, seed
-from redcrl_jsbsim.errors import ConfigError
+from redcrl_jsbsim.errors import ConfigError, WorkerFailure
 from redcrl_jsbsim.guidance import RandomPolicy, ScriptedGuidance
 from redcrl_jsbsim.paths import RUNS_DIR
 from redcrl_jsbsim.runner import EpisodeObserver, EpisodeResult, Policy, format_summary, iter_episodes, summarize
@@ -243,6 +243,9 @@ def main(argv: list[str] | None = None) -> int:
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    except WorkerFailure as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print(f"interrupted after {len(results)} episodes", file=sys.stderr)
         if not results:

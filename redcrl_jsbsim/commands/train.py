@@ -33,7 +33,7 @@ from redcrl_jsbsim.cli import add_version, positive_float, positive_int, process
 from redcrl_jsbsim.commands.rollout_options import (
     add_rollout_arguments, attach_observers, backend_session, check_rollout_arguments, open_feed,
 )
-from redcrl_jsbsim.errors import ConfigError
+from redcrl_jsbsim.errors import ConfigError, WorkerFailure
 from redcrl_jsbsim.paths import CONFIGS_DIR, RUNS_DIR, named_file
 from redcrl_jsbsim.runner.metrics import training_metrics
 from redcrl_jsbsim.runner.resume import check_matches, check_run_fields, read_episode_rows, read_run_config
@@ -246,6 +246,11 @@ def _train(args: argparse.Namespace) -> int:
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    except WorkerFailure as exc:
+        kept = run_dir.checkpoint_file.exists() or args.resume
+        print(f"error: {exc}; " + (f"the last checkpoint is {run_dir.checkpoint_file} (--resume {run_dir.path})"
+                                    if kept else f"no checkpoint yet, {run_dir.path} is removed"), file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         previous = signal.signal(signal.SIGINT, signal.SIG_IGN)  # a further Ctrl-C must not cut the clean-up
         kept = run_dir.checkpoint_file.exists() or args.resume

@@ -16,16 +16,18 @@ from collections.abc import Callable
 from multiprocessing.connection import Connection, wait
 from typing import Any
 
+from redcrl_jsbsim.errors import WorkerFailure
+from redcrl_jsbsim.runner.piped_process import PipedProcess, build_or_leave, send_or_leave
 from redcrl_jsbsim.runner.workers import EpisodeData, RolloutWorker, WorkerSpec, WorkerState
 
-JOIN_TIMEOUT_S = 5.0
 MAX_FAILED_STARTS = 3
-"""Deaths in a row of one slot without a finished episode before the pool gives up (RuntimeError)."""
+"""Deaths in a row of one slot without a finished episode before the pool gives up
+(:class:`~redcrl_jsbsim.errors.WorkerFailure`)."""
 
 
 def _worker_main(spec: WorkerSpec, states: Connection, episodes: Connection) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    worker = RolloutWorker(spec)
+    worker = build_or_leave(lambda: RolloutWorker(spec), f"rollout worker {spec.slot}")
     newest: list[WorkerState | None] = [None]
     arrived = threading.Event()
 
@@ -45,37 +47,13 @@ def _worker_main(spec: WorkerSpec, states: Connection, episodes: Connection) -> 
     arrived.wait()
     while True:
         state = newest[0]
-        data = worker.play(state if state is not worker.state else None)
-        try:
-            episodes.send(data)
-        except (BrokenPipeError, OSError):
-            os._exit(0)
+        send_or_leave(episodes, worker.play(state if state is not worker.state else None))
 
 
-class _Process:
+class _Process(PipedProcess):
     def __init__(self, context: Any, spec: WorkerSpec) -> None:
-        worker_states, self.states = context.Pipe(duplex=False)  # (receiving end, sending end)
-        self.episodes, worker_episodes = context.Pipe(duplex=False)
+        super().__init__(context, _worker_main, (spec,), f"rollout-worker-{spec.slot}")
         self.spec = spec
-        self.process = context.Process(target=_worker_main, args=(spec, worker_states, worker_episodes),
-                                       daemon=True, name=f"rollout-worker-{spec.slot}")
-        self.process.start()
-        worker_states.close()
-        worker_episodes.close()
-
-    def send(self, state: WorkerState) -> None:
-        try:
-            self.states.send(state)
-        except (BrokenPipeError, OSError):
-            pass  # it died; poll() reports and replaces it
-
-    def end(self) -> None:
-        for conn in (self.states, self.episodes):
-            conn.close()
-        self.process.join(JOIN_TIMEOUT_S)
-        if self.process.is_alive():
-            self.process.kill()
-            self.process.join()
 
 
 class ProcessPool:
@@ -108,7 +86,7 @@ class ProcessPool:
 
     def poll(self, timeout: float) -> list[EpisodeData]:
         """The episodes finished so far (waiting up to ``timeout`` s for one); dead workers are replaced."""
-        by_conn = {w.episodes: w for w in self._workers}
+        by_conn = {w.from_child: w for w in self._workers}
         sentinels = {w.process.sentinel: w for w in self._workers}
         ready = wait([*by_conn, *sentinels], timeout)
         out, dead = [], []
@@ -126,13 +104,13 @@ class ProcessPool:
         return out
 
     def _replace(self, w: _Process) -> None:
-        code = w.process.exitcode if not w.process.is_alive() else None
+        code = w.exit_code()
         w.end()
         slot = w.spec.slot
         self._failed_starts[slot] += 1
         if self._failed_starts[slot] >= MAX_FAILED_STARTS:
-            raise RuntimeError(f"rollout worker {slot} died {MAX_FAILED_STARTS} times in a row before finishing "
-                               f"an episode (last exit code {code})")
+            raise WorkerFailure(f"rollout worker {slot} died {MAX_FAILED_STARTS} times in a row before finishing "
+                                f"an episode (last exit code {code})")
         replacement = _Process(self._context, self._make_spec(slot))
         self._workers[self._workers.index(w)] = replacement
         if self._state is not None:
