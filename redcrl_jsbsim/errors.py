@@ -22,6 +22,9 @@ class ConfigError(ValueError):
         where = ": ".join(part for part in (self.source, self.field) if part)
         super().__init__(f"{where}: {expected}" if where else expected)
 
+    def __reduce__(self) -> tuple[type, tuple[str | None, str | None, str]]:
+        return type(self), (self.source, self.field, self.expected)  # it crosses processes (workers, Ray)
+
 
 class WorkerFailure(RuntimeError):
     """Worker processes kept dying: the same work ended its process too many times in a row."""

@@ -19,6 +19,15 @@ from redcrl_jsbsim.runner.run_dir import RunDir
 TINY = PROJECT_ROOT / "tests" / "data" / "tiny_quick.yaml"
 """lrgde_quick with 60-decision episodes."""
 
+
+
+def tiny_copy(folder: Path) -> Path:
+    """TINY as ``folder/tiny.yaml``, its ``base:`` made absolute, so a test can take the file away."""
+    copy = folder / "tiny.yaml"
+    copy.write_text(TINY.read_text().replace("../../scenarios/", f"{PROJECT_ROOT / 'scenarios'}/"))
+    return copy
+
+
 #: Hyper-parameters that keep every preset's networks and buffer tiny (values as train.py --set reads them).
 SMALL = {"hidden": [16, 16], "lstm_hidden": 8, "o1_hidden": 8, "history_len": 4, "batch_size": 16,
          "buffer_size": 2000, "learning_starts": 20, "update_every": 1, "rescore_every": 40}

@@ -3,6 +3,7 @@ and shut down after it (the Ctrl-C test's sweep process starts its own)."""
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import socket
@@ -14,11 +15,12 @@ from pathlib import Path
 import pytest
 import torch
 
-from agent_support import SMALL, TINY, load_script, run_cli, set_flags
+from agent_support import SMALL, TINY, load_script, run_cli, set_flags, tiny_copy
 from process_support import alive, children_of
 from redcrl_jsbsim.agent.checkpoint import load_checkpoint
 from redcrl_jsbsim.agent.presets import make_config
 from redcrl_jsbsim.commands import sweep
+from redcrl_jsbsim.errors import WorkerFailure
 from redcrl_jsbsim.paths import PROJECT_ROOT
 from redcrl_jsbsim.runner import sweep_ray
 from redcrl_jsbsim.runner.run_dir import RunDir
@@ -127,22 +129,43 @@ def test_ctrl_c_stops_every_ray_run_with_a_checkpoint_and_leaves_no_process(tmp_
     for run in runs:
         assert "interrupted: " in run.with_suffix(".log").read_text()  # the SIGINT path, not a kill
         assert sweep.run_status(run, 1000, None) == "interrupted"
-def test_a_killed_ray_actor_is_reported_and_replaced(local_ray, tmp_path: Path) -> None:
-    trainer = Trainer(make_config("td3", {**SMALL, "sync_every": 5}), TINY, seed=3, device=torch.device("cpu"))
+
+
+@contextlib.contextmanager
+def _td3_on_ray(scenario: Path, actors: int, tmp_path: Path):
+    """(trainer, run, feed, reports): a tiny TD3 trainer fed by ``actors`` Ray actors."""
+    trainer = Trainer(make_config("td3", {**SMALL, "sync_every": 5}), scenario, seed=3, device=torch.device("cpu"))
     run = RunDir(tmp_path / "run")
     run.create({"algo": "td3"})
     messages: list[str] = []
     try:
-        with WorkerFeed(trainer, 2, ray_pool.RayPool, report=messages.append) as feed:
-            first = feed.run_episode()
-            victim = feed.pool.pids()[0]
-            os.kill(victim, signal.SIGKILL)
-            assert train(trainer, run, episodes=5, progress=False, feed=feed) == "done"
-            assert victim not in feed.pool.pids() and len(set(feed.pool.pids())) == 2
+        with WorkerFeed(trainer, actors, ray_pool.RayPool, report=messages.append) as feed:
+            yield trainer, run, feed, messages
+    finally:
+        trainer.close()
+
+
+def test_a_killed_ray_actor_is_reported_and_replaced(local_ray, tmp_path: Path) -> None:
+    with _td3_on_ray(TINY, 2, tmp_path) as (trainer, run, feed, messages):
+        first = feed.run_episode()
+        victim = feed.pool.pids()[0]
+        os.kill(victim, signal.SIGKILL)
+        assert train(trainer, run, episodes=5, progress=False, feed=feed) == "done"
+        assert victim not in feed.pool.pids() and len(set(feed.pool.pids())) == 2
         # one report, although the dead actor had two calls in flight (its queued one is dropped silently)
         assert len(messages) == 1 and f"pid {victim}" in messages[0] and "died" in messages[0]
         assert trainer.episode == 5
         booked = first.steps + sum(int(r["steps"]) for r in run.read_csv())
         assert trainer.env_steps == booked == len(trainer.replay)  # only the killed actor's open episode is lost
-    finally:
-        trainer.close()
+
+
+def test_ray_actors_that_cannot_start_end_the_training_with_worker_failure(local_ray, tmp_path: Path) -> None:
+    scenario = tiny_copy(tmp_path)
+    with _td3_on_ray(scenario, 1, tmp_path) as (trainer, run, feed, messages):
+        feed.run_episode()
+        scenario.unlink()  # what a replacement actor reads is gone: it cannot start
+        os.kill(feed.pool.pids()[0], signal.SIGKILL)
+        with pytest.raises(WorkerFailure, match="rollout worker 0 died 3 times in a row before finishing an "
+                                                r"episode \(last: .*ActorDiedError\)"):
+            train(trainer, run, episodes=50, progress=False, feed=feed)
+        assert messages == []  # no replacement ever started

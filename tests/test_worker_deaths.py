@@ -1,12 +1,14 @@
 """Worker processes that die: evaluation workers are replaced and their episode played again (the results
 stay the serial ones), work that keeps killing its workers ends in one error line and status 1 (evaluate.py
 and train.py), and evaluation workers end with a killed parent. Every death is a real SIGKILL of a real
-worker process, injected through the env factory or by deleting the file a replacement has to read."""
+worker process, injected through the env factory or by deleting the file a replacement has to read
+(the Ray actors: tests/test_ray.py)."""
 
 from __future__ import annotations
 
 import functools
 import os
+import pickle
 import signal
 import subprocess
 import sys
@@ -17,8 +19,9 @@ from pathlib import Path
 import gymnasium as gym
 import pytest
 
-from agent_support import SMALL, TINY, load_script, set_flags
+from agent_support import SMALL, TINY, load_script, set_flags, tiny_copy
 from process_support import alive, children_of
+from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.guidance import ScriptedGuidance
 from redcrl_jsbsim.paths import PROJECT_ROOT
 from redcrl_jsbsim.runner import iter_episodes
@@ -64,6 +67,13 @@ def _always_killed_at_seed_1(args) -> gym.Env:
 
 def _same(results):
     return [r._replace(act_time_s=0.0) for r in results]  # wall time is the only difference
+
+
+def test_a_config_error_crosses_a_process_boundary_whole() -> None:
+    # a worker's bad input reaches its pool (a Ray actor's creation error is pickled) with its file and field
+    error = pickle.loads(pickle.dumps(ConfigError("scenarios/x.yaml", "timing.dt", "a positive number")))
+    assert isinstance(error, ConfigError) and (error.source, error.field) == ("scenarios/x.yaml", "timing.dt")
+    assert str(error) == "scenarios/x.yaml: timing.dt: a positive number"
 
 
 def test_a_killed_evaluation_worker_is_replaced_and_its_episode_played_again(tmp_path: Path) -> None:
@@ -119,8 +129,7 @@ def test_evaluation_workers_end_with_their_killed_parent() -> None:
 
 def test_rollout_workers_that_cannot_start_end_train_with_one_line_status_1_and_the_checkpoint(
         tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    scenario = tmp_path / "tiny.yaml"
-    scenario.write_text(TINY.read_text().replace("../../scenarios/", f"{PROJECT_ROOT / 'scenarios'}/"))
+    scenario = tiny_copy(tmp_path)
     run = tmp_path / "run"
     finished = threading.Event()
 

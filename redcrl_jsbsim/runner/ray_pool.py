@@ -17,7 +17,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from redcrl_jsbsim.errors import ConfigError
+from redcrl_jsbsim.errors import ConfigError, WorkerFailure
+from redcrl_jsbsim.runner.process_pool import MAX_FAILED_STARTS
 from redcrl_jsbsim.runner.workers import EpisodeData, RolloutWorker, WorkerSpec, WorkerState
 
 ADDRESS = re.compile(r"^(auto|(ray://)?[A-Za-z0-9_.\-]+:\d{1,5})$")
@@ -124,6 +125,7 @@ class RayPool:
         self._generation: list[int] = []
         """How many times each slot's actor was replaced: calls of a replaced actor are dropped, not re-reported."""
         self._stale: list[bool] = []
+        self._failed_starts = [0] * n
         self._calls: dict[Any, tuple[int, int]] = {}
         """In-flight play() call -> (slot, generation)."""
         try:
@@ -174,6 +176,7 @@ class RayPool:
                     self._replace(slot, exc)
                 continue
             out.append(episode)
+            self._failed_starts[slot] = 0
             if generation == self._generation[slot]:
                 self._fill(slot)
         return out
@@ -181,8 +184,19 @@ class RayPool:
     def _replace(self, slot: int, exc: Exception) -> None:
         self._ray.kill(self._actors[slot], no_restart=True)
         old = self._pids[slot]
-        self._actors[slot] = actor = self._actor_class.remote(self._make_spec(slot))
-        self._pids[slot] = self._ray.get(actor.pid.remote())
+        while True:  # a new actor; one that dies before its first episode counts as another death
+            self._failed_starts[slot] += 1
+            if self._failed_starts[slot] >= MAX_FAILED_STARTS:
+                raise WorkerFailure(f"rollout worker {slot} died {MAX_FAILED_STARTS} times in a row before "
+                                    f"finishing an episode (last: {type(exc).__name__})")
+            actor = self._actor_class.remote(self._make_spec(slot))
+            try:
+                self._pids[slot] = self._ray.get(actor.pid.remote())
+                break
+            except self._ray.exceptions.RayActorError as died:
+                self._ray.kill(actor, no_restart=True)
+                exc = died
+        self._actors[slot] = actor
         self._generation[slot] += 1
         self._stale[slot] = True
         self._fill(slot)
