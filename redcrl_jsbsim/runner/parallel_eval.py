@@ -77,68 +77,78 @@ def iter_parallel_episodes(make_env: Callable[[], gym.Env], make_policy: Callabl
                            report: Callable[[str], None] = _report_to_stderr) -> Iterator[EpisodeResult]:
     """Episodes ``0 .. n - 1`` (seeds ``seed + i``) on ``workers`` processes, yielded in order; ``report``
     hears of every worker that died and the one started in its place."""
-    context = mp.get_context("spawn")
-    factories = (make_env, make_policy)
-    todo = [EpisodeStart(i, seed + i, dict(options or {})) for i in reversed(range(n_episodes))]
-    finished: dict[int, EpisodeResult] = {}
-    deaths = [0] * n_episodes
-    pool: list[_Worker] = []
+    pool = _Pool((make_env, make_policy), [EpisodeStart(i, seed + i, dict(options or {})) for i in range(n_episodes)],
+                 report)
     try:
         for _ in range(min(workers, n_episodes)):
-            pool.append(_Worker(context, factories))
-            pool[-1].play(todo.pop())
+            pool.start_worker()
         for i in range(n_episodes):
-            while i not in finished:
-                _collect(pool, todo, finished, deaths, lambda: _Worker(context, factories), report)
-            yield finished.pop(i)
+            while i not in pool.finished:
+                pool.collect()
+            yield pool.finished.pop(i)
     finally:
-        for w in pool:
+        pool.close()
+
+
+class _Pool:
+    """The evaluation's workers and the episodes not yet played (``todo``, next one last)."""
+
+    def __init__(self, factories: Factories, starts: list[EpisodeStart], report: Callable[[str], None]) -> None:
+        self.context = mp.get_context("spawn")
+        self.factories = factories
+        self.todo = starts[::-1]
+        self.finished: dict[int, EpisodeResult] = {}
+        self.deaths = [0] * len(starts)
+        self.workers: list[_Worker] = []
+        self.report = report
+
+    def start_worker(self) -> _Worker:
+        w = _Worker(self.context, self.factories)
+        self.workers.append(w)
+        w.play(self.todo.pop())
+        return w
+
+    def collect(self) -> None:
+        """Wait for the next finished episodes; give the idle workers the next ones; replace the dead."""
+        by_conn = {w.from_child: w for w in self.workers}
+        by_sentinel = {w.process.sentinel: w for w in self.workers}
+        ready = wait([*by_conn, *by_sentinel])
+        for w in dict.fromkeys(by_conn[x] if x in by_conn else by_sentinel[x] for x in ready):
+            if self._drain(w) or not w.process.is_alive():
+                self._replace(w)
+            elif w.playing is None and self.todo:
+                w.play(self.todo.pop())
+
+    def _drain(self, w: _Worker) -> bool:
+        """Take every result ``w`` has sent; True when its pipe is closed (it died)."""
+        while w.from_child.poll():
+            try:
+                result = w.from_child.recv()
+            except (EOFError, OSError):
+                return True
+            self.finished[result.episode] = result
+            w.playing = None
+        return False
+
+    def _replace(self, w: _Worker) -> None:
+        code, lost = w.exit_code(), w.playing
+        w.end()
+        self.workers.remove(w)
+        message = f"evaluation worker pid {w.process.pid} died (exit code {code}) "
+        if lost is None:
+            message += "idle"
+        else:
+            self.deaths[lost.episode] += 1
+            if self.deaths[lost.episode] >= MAX_DEATHS:
+                raise WorkerFailure(f"evaluation episode {lost.episode} (seed {lost.seed}) ended its worker "
+                                    f"process {MAX_DEATHS} times (last exit code {code})")
+            self.todo.append(lost)
+            message += f"playing episode {lost.episode} (seed {lost.seed}), which is played again"
+        if self.todo:
+            message += f"; started worker pid {self.start_worker().process.pid} in its place"
+        self.report(message)
+
+    def close(self) -> None:
+        for w in self.workers:
             w.end()
-
-
-def _collect(pool: list[_Worker], todo: list[EpisodeStart], finished: dict[int, EpisodeResult],
-             deaths: list[int], new_worker: Callable[[], _Worker], report: Callable[[str], None]) -> None:
-    """Wait for the next finished episodes; give the idle workers the next ones; replace the dead."""
-    by_conn = {w.from_child: w for w in pool}
-    by_sentinel = {w.process.sentinel: w for w in pool}
-    ready = wait([*by_conn, *by_sentinel])
-    for w in dict.fromkeys(by_conn[x] if x in by_conn else by_sentinel[x] for x in ready):
-        if _drain(w, finished) or not w.process.is_alive():
-            _replace(pool, w, todo, deaths, new_worker, report)
-        elif w.playing is None and todo:
-            w.play(todo.pop())
-
-
-def _drain(w: _Worker, finished: dict[int, EpisodeResult]) -> bool:
-    """Take every result ``w`` has sent; True when its pipe is closed (it died)."""
-    while w.from_child.poll():
-        try:
-            result = w.from_child.recv()
-        except (EOFError, OSError):
-            return True
-        finished[result.episode] = result
-        w.playing = None
-    return False
-
-
-def _replace(pool: list[_Worker], w: _Worker, todo: list[EpisodeStart], deaths: list[int],
-             new_worker: Callable[[], _Worker], report: Callable[[str], None]) -> None:
-    code, lost = w.exit_code(), w.playing
-    w.end()
-    pool.remove(w)
-    what = "idle"
-    if lost is not None:
-        deaths[lost.episode] += 1
-        if deaths[lost.episode] >= MAX_DEATHS:
-            raise WorkerFailure(f"evaluation episode {lost.episode} (seed {lost.seed}) ended its worker process "
-                                f"{MAX_DEATHS} times (last exit code {code})")
-        todo.append(lost)
-        what = f"playing episode {lost.episode} (seed {lost.seed}), which is played again"
-    if not todo:
-        report(f"evaluation worker pid {w.process.pid} died (exit code {code}) {what}")
-        return
-    replacement = new_worker()
-    pool.append(replacement)
-    replacement.play(todo.pop())
-    report(f"evaluation worker pid {w.process.pid} died (exit code {code}) {what}; started worker pid "
-           f"{replacement.process.pid} in its place")
+        self.workers = []

@@ -16,14 +16,8 @@ from collections.abc import Callable
 from multiprocessing.connection import Connection, wait
 from typing import Any
 
-from redcrl_jsbsim.errors import WorkerFailure
 from redcrl_jsbsim.runner.piped_process import PipedProcess, build_or_leave, send_or_leave
-from redcrl_jsbsim.runner.workers import EpisodeData, RolloutWorker, WorkerSpec, WorkerState
-
-MAX_FAILED_STARTS = 3
-"""Deaths in a row of one slot without a finished episode before the pool gives up
-(:class:`~redcrl_jsbsim.errors.WorkerFailure`)."""
-
+from redcrl_jsbsim.runner.workers import EpisodeData, RolloutWorker, WorkerSpec, WorkerState, count_failed_start
 
 def _worker_main(spec: WorkerSpec, states: Connection, episodes: Connection) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
@@ -107,10 +101,7 @@ class ProcessPool:
         code = w.exit_code()
         w.end()
         slot = w.spec.slot
-        self._failed_starts[slot] += 1
-        if self._failed_starts[slot] >= MAX_FAILED_STARTS:
-            raise WorkerFailure(f"rollout worker {slot} died {MAX_FAILED_STARTS} times in a row before finishing "
-                                f"an episode (last exit code {code})")
+        count_failed_start(self._failed_starts, slot, f"last exit code {code}")
         replacement = _Process(self._context, self._make_spec(slot))
         self._workers[self._workers.index(w)] = replacement
         if self._state is not None:

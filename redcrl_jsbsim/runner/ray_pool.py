@@ -17,9 +17,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from redcrl_jsbsim.errors import ConfigError, WorkerFailure
-from redcrl_jsbsim.runner.process_pool import MAX_FAILED_STARTS
-from redcrl_jsbsim.runner.workers import EpisodeData, RolloutWorker, WorkerSpec, WorkerState
+from redcrl_jsbsim.errors import ConfigError
+from redcrl_jsbsim.runner.workers import EpisodeData, RolloutWorker, WorkerSpec, WorkerState, count_failed_start
 
 ADDRESS = re.compile(r"^(auto|(ray://)?[A-Za-z0-9_.\-]+:\d{1,5})$")
 PACKAGE_PARENT = str(Path(__file__).resolve().parents[2])
@@ -185,10 +184,7 @@ class RayPool:
         self._ray.kill(self._actors[slot], no_restart=True)
         old = self._pids[slot]
         while True:  # a new actor; one that dies before its first episode counts as another death
-            self._failed_starts[slot] += 1
-            if self._failed_starts[slot] >= MAX_FAILED_STARTS:
-                raise WorkerFailure(f"rollout worker {slot} died {MAX_FAILED_STARTS} times in a row before "
-                                    f"finishing an episode (last: {type(exc).__name__})")
+            count_failed_start(self._failed_starts, slot, f"last: {type(exc).__name__}")
             actor = self._actor_class.remote(self._make_spec(slot))
             try:
                 self._pids[slot] = self._ray.get(actor.pid.remote())

@@ -20,8 +20,21 @@ import torch
 
 from redcrl_jsbsim.agent.agent import Agent
 from redcrl_jsbsim.agent.config import AgentConfig, apply_overrides
+from redcrl_jsbsim.errors import WorkerFailure
 from redcrl_jsbsim.runner.rollout import EpisodeObserver, EpisodeResult, EpisodeStart, env_for, run_episode
 from redcrl_jsbsim.runner.seeding import worker_episode_seed, worker_seeds
+
+MAX_FAILED_STARTS = 3
+"""Deaths in a row of one worker slot without a finished episode before a pool gives up."""
+
+
+def count_failed_start(failed_starts: list[int], slot: int, last: str) -> None:
+    """Book a death of ``slot``'s worker (both pools; reset the count when the slot finishes an episode):
+    :class:`~redcrl_jsbsim.errors.WorkerFailure` at the :data:`MAX_FAILED_STARTS`-th in a row."""
+    failed_starts[slot] += 1
+    if failed_starts[slot] >= MAX_FAILED_STARTS:
+        raise WorkerFailure(f"rollout worker {slot} died {MAX_FAILED_STARTS} times in a row before finishing an "
+                            f"episode ({last})")
 
 
 class WorkerSpec(NamedTuple):
