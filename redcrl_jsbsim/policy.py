@@ -26,7 +26,8 @@ from typing import Any
 import torch
 
 from redcrl_jsbsim.agent.agent import Agent, resolve_device
-from redcrl_jsbsim.agent.checkpoint import POLICY_FORMAT, load_checkpoint, write_checkpoint
+from redcrl_jsbsim.agent.checkpoint import (CHECKPOINT_FILE, POLICY_FORMAT, best_or_resolved, load_checkpoint,
+                                            write_checkpoint)
 from redcrl_jsbsim.atomic import write_atomically
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.validate import check_output_file
@@ -52,9 +53,11 @@ def policy_state(checkpoint: str | Path, for_scenario: str | Path | None = None)
                 "aircraft": trained.aircraft, "seed": int(run["seed"]), "episodes": int(progress.get("episode", 0)),
                 "env_steps": int(progress.get("env_steps", 0)), "wall_s": float(progress.get("wall_s", 0.0)),
                 "updates": int(state["agent"]["learner"]["updates"]),
-                **({"init_from": run["init_from"]} if run.get("init_from") else {})}
+                **({"init_from": run["init_from"]} if run.get("init_from") else {}),
+                **({"validation": state["validation"]} if "validation" in state else {})}
+        learner = state["agent"]["learner"]
         out = {"algo": state["algo"], "obs_dim": state["obs_dim"], "act_dim": state["act_dim"],
-               "config": state["config"], "actor": state["agent"]["learner"]["actor"]}
+               "config": state["config"], "actor": learner.get("actor_ema", learner["actor"])}
     if for_scenario is not None:
         card["scenario"] = load_scenario(for_scenario).name
     return {**out, "card": card}
@@ -75,11 +78,24 @@ def read_card(path: str | Path) -> dict[str, Any]:
     return state["card"]
 
 
+def acting_file(path: str | Path) -> Path:
+    """The file a policy is read from: a run directory's best validated policy (ckpt/best.pt) when it has one,
+    said in one line on stderr, else the file ``path`` names (``RUN_DIR/ckpt/latest.pt`` gives the latest)."""
+    file, best = best_or_resolved(path)
+    if best:
+        record = load_checkpoint(file).get("validation", {})
+        print(f"{path}: the best validated policy ({file}: episode {record.get('episode')}, validation SR "
+              f"{record.get('sr', float('nan')):.1%}); the latest is {file.with_name(CHECKPOINT_FILE)}",
+              file=sys.stderr)
+    return file
+
+
 def load_policy(path: str | Path, device: str | torch.device = "cpu") -> Agent:
-    """A trained policy (a policy file, or a run's checkpoint) ready to act: ``reset()`` per episode, then
-    ``act(obs, info)`` per step, deterministic (no exploration noise)."""
+    """A trained policy (a policy file, a run's checkpoint, or a run directory: its best validated policy, see
+    :func:`acting_file`) ready to act: ``reset()`` per episode, then ``act(obs, info)`` per step, deterministic
+    (no exploration noise; the averaged actor where the run kept one)."""
     device = resolve_device(device) if isinstance(device, str) else device
-    return Agent.from_checkpoint(path, device)
+    return Agent.from_checkpoint(acting_file(path), device)
 
 
 def main(argv: list[str] | None = None) -> int:

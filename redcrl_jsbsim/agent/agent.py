@@ -90,10 +90,12 @@ class Agent:
         return action
 
     def policy_action(self, obs_hist: np.ndarray, act_hist: np.ndarray, mask: np.ndarray) -> np.ndarray:
-        """The actor's deterministic action for one window (L, .) -- the decision AIT measures."""
+        """The actor's deterministic action for one window (L, .) -- the decision AIT measures. Exploring
+        (training) it is the online actor, else the learner's ``eval_actor`` (the EMA actor when on)."""
         d = self.device
+        actor = self.learner.actor if self.explore else self.learner.eval_actor
         with torch.inference_mode():
-            a = self.learner.actor(torch.as_tensor(obs_hist, device=d).unsqueeze(0),
+            a = actor(torch.as_tensor(obs_hist, device=d).unsqueeze(0),
                                    torch.as_tensor(act_hist, device=d).unsqueeze(0),
                                    torch.as_tensor(mask, device=d).unsqueeze(0))
         return a[0].cpu().numpy()
@@ -119,7 +121,7 @@ class Agent:
         policy_file = state["format"] == POLICY_FORMAT
         try:
             if policy_file:
-                agent.learner.actor.load_state_dict(state["actor"])
+                agent.learner.load_eval_actor(state["actor"])
             else:
                 agent.load_state_dict(state["agent"])
         except (KeyError, RuntimeError, ValueError, TypeError) as exc:

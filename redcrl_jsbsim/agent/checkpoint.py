@@ -26,6 +26,8 @@ POLICY_FORMAT = "redcrl_jsbsim.policy"
 VERSION = 1
 CHECKPOINT_DIR = "ckpt"
 CHECKPOINT_FILE = "latest.pt"
+BEST_FILE = "best.pt"
+"""RUN_DIR/ckpt/best.pt: the best validated policy of a run (runner/validation.py), a checkpoint without replay."""
 _NDARRAY = "__ndarray__"
 REQUIRED_KEYS = ("format", "version", "algo", "obs_dim", "act_dim", "config", "agent")
 POLICY_KEYS = ("format", "version", "algo", "obs_dim", "act_dim", "config", "actor", "card")
@@ -70,6 +72,16 @@ def resolve(path: str | Path) -> Path:
     if (path / CHECKPOINT_FILE).is_file():
         return path / CHECKPOINT_FILE
     return path / CHECKPOINT_DIR / CHECKPOINT_FILE
+
+
+def best_or_resolved(path: str | Path) -> tuple[Path, bool]:
+    """What acting from ``path`` reads: a run directory (or its ``ckpt``) with a best policy gives that file and
+    True; anything else what :func:`resolve` gives, and False (``latest.pt`` stays reachable by its path)."""
+    folder = Path(path)
+    folder = folder / CHECKPOINT_DIR if (folder / CHECKPOINT_DIR).is_dir() else folder
+    if folder.is_dir() and (folder / BEST_FILE).is_file():
+        return folder / BEST_FILE, True
+    return resolve(path), False
 
 
 def write_checkpoint(handle: BinaryIO, state: dict[str, Any], kind: str = FORMAT) -> None:

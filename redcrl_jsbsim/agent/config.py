@@ -170,6 +170,25 @@ class AgentConfig:
     torch_threads: int = 1
     """torch.set_num_threads on CPU: small networks are fastest single-threaded and leave a core to JSBSim."""
 
+    # --- validation, best policy, early stopping (runner/validation.py; docs/guide/validation.md) -----------
+    validate_every: int = 20
+    """Training episodes between validations (0 = off): the acting actor, without exploration noise, plays
+    ``validation_episodes`` episodes at the scenario's own R_det; the result is applied ``validate_every``
+    episodes later (timing never changes a run), and the best one is kept as ckpt/best.pt."""
+    validation_episodes: int = 50
+    """Episodes per validation, seeds ``validation_seed`` .. ``validation_seed + validation_episodes - 1``."""
+    validation_seed: int = 3000
+    """First validation seed; every validation seed lies in :data:`VALIDATION_SEEDS` (3000..3999), which no
+    other stream uses."""
+    early_stop_sr: float | None = None
+    """Stop the run once a validation's SR reaches this (None = never)."""
+    patience: int = 0
+    """Stop the run after this many validations in a row without a new best (0 = never)."""
+    actor_ema_tau: float = 0.0
+    """Polyak rate of an averaged (EMA) actor, updated after every actor step: ema <- (1 - tau) ema + tau actor;
+    when on it is the actor of validation, policy export and evaluation (training still acts with the
+    online actor). 0 = off."""
+
     @property
     def window(self) -> int:
         """Steps per stored/acted window: N_o for recurrent networks, 1 for MLPs (they read the current step only)."""
@@ -242,6 +261,9 @@ def apply_overrides(config: AgentConfig, overrides: dict[str, Any], source: str 
 
 
 _BIG = 10**9
+VALIDATION_SEEDS = range(3000, 4000)
+"""Env seeds of validation episodes: disjoint from training (hashed, runner/seeding.py), test (1000..1099),
+the shipped policies' selection (2000..2149) and shipped-policy test (5000..5019) seeds."""
 #: Integer fields: (smallest, largest) value. Upper bounds keep a typo from allocating or looping for hours.
 INT_RANGES: dict[str, tuple[int, int]] = {
     "history_len": (1, 1000), "lstm_hidden": (1, 4096), "actor_lstm_layers": (1, 16), "critic_lstm_layers": (1, 16),
@@ -249,6 +271,9 @@ INT_RANGES: dict[str, tuple[int, int]] = {
     "batch_size": (1, 65536), "buffer_size": (1, 10**8), "dsr_window": (1, 10**6), "update_every": (1, 10**6),
     "updates_per_step": (1, 1000), "checkpoint_every": (1, 10**6), "sync_every": (1, 10**6), "torch_threads": (1, 256),
     "rescore_every": (0, _BIG), "learning_starts": (0, _BIG), "noise_reset_every": (0, _BIG),
+    "validate_every": (0, 10**6), "validation_episodes": (1, len(VALIDATION_SEEDS)),
+    "validation_seed": (VALIDATION_SEEDS.start, VALIDATION_SEEDS.stop - 1),
+    "patience": (0, 10**6),
 }
 #: Float fields: (low, high, low is exclusive). All must be finite.
 FLOAT_RANGES: dict[str, tuple[float, float, bool]] = {
@@ -260,7 +285,17 @@ FLOAT_RANGES: dict[str, tuple[float, float, bool]] = {
     "beta0": (0.0, 1.0, False), "beta_increment": (0.0, 1.0, False), "noise_sigma": (0.0, 10.0, False),
     "noise_sigma_min": (0.0, 10.0, False), "ou_theta": (0.0, 1.0, False), "mfte_k1": (0.0, 1e3, False),
     "mfte_k2": (0.0, 1e3, False), "mfte_lambda": (0.0, 1e3, False), "mfte_lambda_final": (0.0, 1e3, False),
+    "early_stop_sr": (0.0, 1.0, True), "actor_ema_tau": (0.0, 1.0, False),
 }
+ABSENT_BEFORE_VALIDATION = {"validate_every": 0, "validation_episodes": 50, "validation_seed": 3000,
+                            "early_stop_sr": None, "patience": 0, "actor_ema_tau": 0.0}
+"""What a configuration written before these keys existed (an older run's checkpoint or config.yaml) means:
+no validation, no EMA actor -- so such a run resumes as it started."""
+
+
+def fill_absent(mapping: dict[str, Any]) -> dict[str, Any]:
+    """``mapping`` (a stored configuration) with the keys of :data:`ABSENT_BEFORE_VALIDATION` it lacks added."""
+    return {**ABSENT_BEFORE_VALIDATION, **mapping}
 REPLAY_BYTES_PER_STEP = 256
 """Generous estimate of the replay's memory per stored step (observation, action, flags, priority trees)."""
 
@@ -288,6 +323,14 @@ def validate(config: AgentConfig, source: str | Path | None = None) -> None:
         raise ConfigError(source, "n_critics", f"1 or 2, got {config.n_critics}")
     if any(not 0 <= w <= 1e3 for w in config.mfte_weights) or sum(config.mfte_weights) <= 0:
         raise ConfigError(source, "mfte_weights", f"three weights 0..1000 with a positive sum, got {list(config.mfte_weights)}")
+    last = VALIDATION_SEEDS.stop - 1
+    if config.validation_seed + config.validation_episodes - 1 > last:
+        raise ConfigError(source, "validation_episodes", f"at most {last + 1 - config.validation_seed} from "
+                          f"validation_seed {config.validation_seed} (validation seeds lie in "
+                          f"{VALIDATION_SEEDS.start}..{last}), got {config.validation_episodes}")
+    if not config.validate_every and (config.early_stop_sr is not None or config.patience):
+        raise ConfigError(source, "early_stop_sr" if config.early_stop_sr is not None else "patience",
+                          "left unset with validate_every 0 (early stopping decides on validations)")
     if config.batch_size > config.buffer_size:
         raise ConfigError(source, "batch_size", f"at most buffer_size ({config.buffer_size}), got {config.batch_size}")
     memory = physical_memory_bytes()

@@ -144,6 +144,11 @@ class TD3:
         self._critic_params = list(self.critics.parameters())
         self._target_params = list(self.actor_target.parameters()) + list(self.critics_target.parameters())
         self._online_params = self._actor_params + self._critic_params
+        self.actor_ema: Actor | None = None
+        """The Polyak-averaged actor (``actor_ema_tau`` > 0): what validation, export and evaluation act with."""
+        if config.actor_ema_tau > 0:
+            self.actor_ema = copy.deepcopy(self.actor).requires_grad_(False)
+            self._ema_params = list(self.actor_ema.parameters())
         self.actor_optimizer = _optimizer(self._actor_params, config.lr_actor, config)
         self.critic_optimizer = _optimizer(self._critic_params, config.lr_critic, config)
         self.generator = torch.Generator(device=device)
@@ -199,6 +204,8 @@ class TD3:
         if self.updates % self.config.policy_delay == 0:
             scalars.append(self._actor_step(window))
             soft_update(self._target_params, self._online_params, self.config.tau)
+            if self.actor_ema is not None:
+                soft_update(self._ema_params, self._actor_params, self.config.actor_ema_tau)
         td_abs = torch.stack([e.detach().abs() for e in errors]).mean(0)
         host = torch.cat([td_abs, torch.stack(scalars)]).cpu().numpy()  # the update's one read-back
         n = td_abs.shape[0]
@@ -229,18 +236,34 @@ class TD3:
         if self.config.max_grad_norm > 0:
             nn.utils.clip_grad_norm_(params, self.config.max_grad_norm, foreach=True)
 
+    # -- the actor that acts outside training --------------------------------------
+    @property
+    def eval_actor(self) -> Actor:
+        """The averaged actor when ``actor_ema_tau`` > 0, else the actor itself."""
+        return self.actor if self.actor_ema is None else self.actor_ema
+
+    def load_eval_actor(self, weights: dict[str, Any]) -> None:
+        """Act with ``weights`` (a policy file's or a validation's actor): into the actor and its average."""
+        self.actor.load_state_dict(weights)
+        if self.actor_ema is not None:
+            self.actor_ema.load_state_dict(weights)
+
     # -- persistence --------------------------------------------------------------
     def state_dict(self) -> dict[str, Any]:
         """Tensors and plain containers only (loadable with torch.load(weights_only=True))."""
+        ema = {} if self.actor_ema is None else {"actor_ema": self.actor_ema.state_dict()}
         return {
             "actor": self.actor.state_dict(), "critics": self.critics.state_dict(),
             "actor_target": self.actor_target.state_dict(), "critics_target": self.critics_target.state_dict(),
             "actor_optimizer": self.actor_optimizer.state_dict(), "critic_optimizer": self.critic_optimizer.state_dict(),
             "generator": self.generator.get_state(), "generator_device": self.device.type, "updates": self.updates,
+            **ema,
         }
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
         self.actor.load_state_dict(state["actor"])
+        if self.actor_ema is not None:  # a checkpoint of a run without one: the average starts at the actor
+            self.actor_ema.load_state_dict(state.get("actor_ema", state["actor"]))
         self.critics.load_state_dict(state["critics"])
         self.actor_target.load_state_dict(state["actor_target"])
         self.critics_target.load_state_dict(state["critics_target"])

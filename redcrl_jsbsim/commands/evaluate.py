@@ -30,6 +30,7 @@ from redcrl_jsbsim.cli import add_version, non_negative_int, positive_float, pos
 from redcrl_jsbsim.errors import ConfigError, WorkerFailure
 from redcrl_jsbsim.guidance import RandomPolicy, ScriptedGuidance
 from redcrl_jsbsim.paths import RUNS_DIR
+from redcrl_jsbsim.policy import acting_file
 from redcrl_jsbsim.runner import EpisodeObserver, EpisodeResult, Policy, format_summary, iter_episodes, summarize
 from redcrl_jsbsim.runner.comparison import write_comparison
 from redcrl_jsbsim.runner.evaluation import with_progress
@@ -49,8 +50,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help="which policy acts: scripted guidance, pursuit (the scripted law without threat avoidance), "
                              "random, or a checkpoint (default: checkpoint with --checkpoint, else scripted)")
     parser.add_argument("--checkpoint", metavar="PATH", default=None,
-                        help="trained agent: a run directory, RUN_DIR/ckpt, a .pt file or a shipped policy by name, e.g. "
-                             "redcrl_lrgde_quick (implies --policy checkpoint)")
+                        help="trained agent: a run directory (its best validated policy, ckpt/best.pt, when it has "
+                             "one; RUN_DIR/ckpt/latest.pt for the latest), RUN_DIR/ckpt, a .pt file or a shipped "
+                             "policy by name, e.g. redcrl_lrgde_quick (implies --policy checkpoint)")
     parser.add_argument("--device", choices=("cpu", "auto", "cuda"), default="cpu",
                         help="where a checkpoint policy runs (default: cpu, where AIT is reported)")
     parser.add_argument("--threat-sweep", metavar="LOW..HIGH", default=None,
@@ -232,6 +234,8 @@ def main(argv: list[str] | None = None) -> int:
         if args.runs:
             return compare_runs(args)
         check_workers(args)
+        if args.policy == "checkpoint" and args.checkpoint is not None:
+            args.checkpoint = str(acting_file(args.checkpoint))  # a run directory: its best policy, said so
         env = make_env(args)
         policy = make_policy(args, env)
         if swept:

@@ -1,6 +1,6 @@
 """The flags of train.py that choose who plays the episodes and who watches them: ``--record-every``,
-``--mavlink``, ``--workers``, ``--backend``, ``--ray-address``. Every value is checked before anything is
-written or started."""
+``--mavlink``, ``--workers``, ``--backend``, ``--ray-address``; and where validations are played (beside the
+workers, on the same backend). Every value is checked before anything is written or started."""
 
 from __future__ import annotations
 
@@ -10,11 +10,14 @@ import functools
 from pathlib import Path
 from typing import Any, ContextManager
 
+from tqdm import tqdm
+
 from redcrl_jsbsim.cli import non_negative_int, positive_int
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.runner.rollout import EpisodeObserver
 from redcrl_jsbsim.runner.run_dir import RunDir
 from redcrl_jsbsim.runner.training import Trainer
+from redcrl_jsbsim.runner.validators import Validator, local_validator
 from redcrl_jsbsim.runner.worker_feed import WorkerFeed
 
 RECORDINGS_DIR = "episodes"
@@ -113,3 +116,15 @@ def open_feed(trainer: Trainer, run_dir: RunDir, args: argparse.Namespace) -> Co
 
         pool = ProcessPool
     return WorkerFeed(trainer, args.workers, pool, observers=observers)
+
+
+def open_validator(trainer: Trainer, args: argparse.Namespace) -> Validator | None:
+    """Where the run's validations play: Ray actors with ``--backend ray``, else evaluation processes on this
+    machine's spare cores; the learner's process where nothing is spare (None: validation is off)."""
+    if not trainer.config.validate_every:
+        return None
+    if args.backend == "ray":
+        from redcrl_jsbsim.runner.ray_pool import ray_validator
+
+        return ray_validator(trainer.config, args.workers)
+    return local_validator(trainer.config, args.workers, tqdm.write)

@@ -25,13 +25,13 @@ from pathlib import Path
 from typing import Any
 
 from redcrl_jsbsim.agent.agent import resolve_device, set_cpu_threads
-from redcrl_jsbsim.agent.checkpoint import load_checkpoint
-from redcrl_jsbsim.agent.config import AgentConfig, apply_overrides
+from redcrl_jsbsim.agent.checkpoint import BEST_FILE, load_checkpoint
+from redcrl_jsbsim.agent.config import AgentConfig, apply_overrides, fill_absent
 from redcrl_jsbsim.agent.presets import PRESETS, make_config
 from redcrl_jsbsim.atomic import remove_stale_temps
-from redcrl_jsbsim.cli import add_version, positive_float, positive_int, process_entry, seed
+from redcrl_jsbsim.cli import add_version, non_negative_int, positive_float, positive_int, process_entry, seed
 from redcrl_jsbsim.commands.rollout_options import (
-    add_rollout_arguments, attach_observers, backend_session, check_rollout_arguments, open_feed,
+    add_rollout_arguments, attach_observers, backend_session, check_rollout_arguments, open_feed, open_validator,
 )
 from redcrl_jsbsim.errors import ConfigError, WorkerFailure
 from redcrl_jsbsim.paths import CONFIGS_DIR, RUNS_DIR, named_file
@@ -39,6 +39,7 @@ from redcrl_jsbsim.runner.metrics import training_metrics
 from redcrl_jsbsim.runner.resume import check_matches, check_run_fields, read_episode_rows, read_run_config
 from redcrl_jsbsim.runner.run_dir import RunDir, check_new_run_dir, default_run_dir
 from redcrl_jsbsim.runner.training import Trainer, train
+from redcrl_jsbsim.runner.validation import BEST_POLICY_FILE
 from redcrl_jsbsim.runner.warm_start import warm_start
 from redcrl_jsbsim.safe_yaml import parse_yaml, read_mapping
 from redcrl_jsbsim.validate import check_seed
@@ -71,8 +72,34 @@ def build_parser() -> argparse.ArgumentParser:
                         help="with --init-from a run's checkpoint: also start from its replay buffer and priorities")
     parser.add_argument("--device", choices=DEVICES, help="auto = CUDA when present (default)")
     parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    add_validation_arguments(parser)
     add_rollout_arguments(parser)
     return add_version(parser)
+
+
+VALIDATION_FLAGS = {"validate_every": "--validate-every", "validation_episodes": "--validation-episodes",
+                    "early_stop_sr": "--early-stop-sr", "patience": "--patience"}
+"""Hyper-parameters of validation and early stopping that have their own flag (docs/guide/validation.md)."""
+
+
+def add_validation_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--validate-every", type=non_negative_int, metavar="K",
+                        help="validate the policy every K episodes, 0 = never (default: validate_every, 20)")
+    parser.add_argument("--validation-episodes", type=positive_int, metavar="N",
+                        help="episodes per validation, seeds 3000.. (default: validation_episodes, 50)")
+    parser.add_argument("--early-stop-sr", type=float, metavar="SR",
+                        help="stop once a validation's success rate reaches SR, 0 < SR <= 1 (default: never)")
+    parser.add_argument("--patience", type=non_negative_int, metavar="P",
+                        help="stop after P validations in a row without a new best (default: 0 = never)")
+
+
+def apply_validation_flags(config: AgentConfig, args: argparse.Namespace) -> AgentConfig:
+    """The validation flags given, each checked as the hyper-parameter it sets (a ConfigError names the flag)."""
+    for name, flag in VALIDATION_FLAGS.items():
+        value = getattr(args, name)
+        if value is not None:
+            config = apply_overrides(config, {name: value}, flag)
+    return config
 
 
 def read_config_file(path: Path) -> dict[str, Any]:
@@ -135,7 +162,7 @@ def _new_run(args: argparse.Namespace) -> tuple[Trainer, RunDir, int]:
     sets = parse_set(args.overrides)
     if "algo" in sets:
         raise ConfigError("--set", "algo", "chosen with --algo, not --set")
-    config = apply_overrides(config, sets, "--set")
+    config = apply_validation_flags(apply_overrides(config, sets, "--set"), args)
     device = resolve_device(str(run["device"]))
     path = args.run_dir
     if path is not None:
@@ -172,14 +199,15 @@ def _warm_start_keys(trainer: Trainer, run: dict[str, Any]) -> dict[str, Any]:
 
 def _resumed_run(args: argparse.Namespace) -> tuple[Trainer, RunDir, int]:
     changed = [f"--{k.replace('_', '-')}" for k in ("config", "scenario", "seed", "run_dir", "init_from",
-                                                    "init_replay") if getattr(args, k)]
+                                                    "init_replay", *VALIDATION_FLAGS) if getattr(args, k) is not None]
     if args.overrides:
         changed.append("--set")
     if changed:
         raise ConfigError(args.resume, ", ".join(changed), "left out with --resume: a resumed run keeps its "
                                                            "configuration, scenario and seed")
     run_dir = RunDir(args.resume)
-    config = read_run_config(run_dir)
+    stored = read_run_config(run_dir)
+    config = fill_absent(stored)  # a run from before validation: it continues without
     if args.algo is not None and args.algo != config["algo"]:
         raise ConfigError(run_dir.config_file, "algo", f"{args.algo!r} as --algo says, but the run is {config['algo']!r}")
     episodes = args.episodes or config["episodes"]
@@ -205,7 +233,7 @@ def _resumed_run(args: argparse.Namespace) -> tuple[Trainer, RunDir, int]:
             trainer.close()
             raise
     try:
-        if args.episodes:
+        if args.episodes or config != stored:
             run_dir.write_config({**config, "episodes": episodes})
         run_dir.rewrite_csv(rows[: trainer.episode])  # rows after the checkpoint are replayed
     except BaseException:
@@ -241,7 +269,7 @@ def _train(args: argparse.Namespace) -> int:
         max_wall_s = None if args.max_minutes is None else 60.0 * args.max_minutes
         with open_feed(trainer, run_dir, args) as feed:
             status = train(trainer, run_dir, episodes, progress=not args.no_progress, max_wall_s=max_wall_s,
-                           feed=feed)
+                           feed=feed, validator=open_validator(trainer, args))
         finished = True
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
@@ -268,6 +296,12 @@ def _train(args: argparse.Namespace) -> int:
     print(f"{status}: {m.episodes} episodes, {trainer.updates} updates, {trainer.wall_s / 60:.1f} min; "
           f"DSR {m.final_dsr:.2f}, PSR {m.psr:.2f}, LT {m.lt if m.lt is not None else 'not reached'}")
     print(f"checkpoint: {run_dir.checkpoint_file}")
+    best = trainer.validation.best
+    if best is not None:
+        print(f"best policy: {run_dir.checkpoint_file.with_name(BEST_FILE)} and {run_dir.path / BEST_POLICY_FILE} "
+              f"(episode {best['episode']}, validation SR {best['sr']:.1%} [{best['sr_low']:.1%}, "
+              f"{best['sr_high']:.1%}])" + (f"; stopped early: {trainer.validation.stopped}"
+                                            if trainer.validation.stopped else ""))
     return 130 if status == "interrupted" else 0
 
 

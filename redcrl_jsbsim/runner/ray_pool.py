@@ -1,5 +1,8 @@
 """Rollout workers as Ray actors, for more cores than one machine has (``--backend ray [--ray-address ADDR]``).
 
+Validations of such a run (:func:`ray_validator`) are Ray tasks of one CPU each, every one playing a slice of
+the validation's seeds with :func:`~redcrl_jsbsim.runner.validators.play_job`.
+
 The actors are the same :class:`~redcrl_jsbsim.runner.workers.RolloutWorker` the local processes run: each
 call plays one whole episode and returns it. Without an address a local Ray is started on demand with this
 machine's cores (and shut down at the end); with one, the driver joins that cluster, whose nodes need this
@@ -17,7 +20,10 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from redcrl_jsbsim.agent.config import AgentConfig
 from redcrl_jsbsim.errors import ConfigError
+from redcrl_jsbsim.runner.rollout import EpisodeResult
+from redcrl_jsbsim.runner.validators import InProcessValidator, ValidationJob, Validator, play_job
 from redcrl_jsbsim.runner.workers import EpisodeData, RolloutWorker, WorkerSpec, WorkerState, count_failed_start
 
 ADDRESS = re.compile(r"^(auto|(ray://)?[A-Za-z0-9_.\-]+:\d{1,5})$")
@@ -206,3 +212,39 @@ class RayPool:
         if self._owns:
             self._ray.shutdown()
             self._owns = False
+
+
+class RayValidator:
+    """Each validation as ``tasks`` Ray tasks of one CPU, each a contiguous slice of its seeds."""
+
+    def __init__(self, tasks: int) -> None:
+        self._ray = ray = _ray()
+        self._play = ray.remote(num_cpus=1, max_retries=3)(play_job)
+        self.tasks = tasks
+        self.description = f"on {tasks} Ray task{'s' if tasks > 1 else ''} of one CPU beside the learner"
+        self._refs: list[Any] = []
+
+    def start(self, job: ValidationJob) -> None:
+        self.close()
+        n = job.episodes
+        bounds = [n * i // self.tasks for i in range(self.tasks + 1)]
+        job_ref = self._ray.put(job)
+        self._refs = [self._play.remote(job_ref, a, b - a) for a, b in zip(bounds, bounds[1:]) if b > a]
+
+    def result(self) -> list[EpisodeResult]:
+        refs, self._refs = self._refs, []
+        return [r for part in self._ray.get(refs) for r in part]
+
+    def close(self) -> None:
+        for ref in self._refs:
+            self._ray.cancel(ref, force=True)
+        self._refs = []
+
+
+def ray_validator(config: AgentConfig, workers: int) -> Validator:
+    """Ray tasks on the cluster's CPUs left by the learner and the ``workers`` rollout actors, or the learner's
+    process when none is left."""
+    spare = int(_ray().cluster_resources().get("CPU", 0)) - 1 - workers
+    if spare < 1:
+        return InProcessValidator()
+    return RayValidator(min(spare, config.validation_episodes))

@@ -6,6 +6,9 @@
     RUN_DIR/episodes.csv       one row per finished episode (CSV_FIELDS)
     RUN_DIR/tb/                TensorBoard event files (train/, charts/, losses/, curriculum/, replay/)
     RUN_DIR/ckpt/latest.pt     the latest checkpoint (written atomically)
+    RUN_DIR/validation.csv     one row per validation (runner/validation.py)
+    RUN_DIR/ckpt/best.pt       the best validated policy's checkpoint (no replay) and
+    RUN_DIR/best_policy.pt     its policy file, with the validation in its model card
 
 Checks come before writes: :func:`check_new_run_dir` refuses a directory that
 cannot be created or already holds a run, before anything is written.
@@ -70,6 +73,7 @@ class RunDir:
         self.csv_file = self.path / CSV_FILE
         self.tb_dir = self.path / TB_DIR
         self.checkpoint_file = checkpoint_path(self.path)
+        self.episodes_log = CsvLog(self.csv_file, CSV_FIELDS)
 
     def create(self, resolved: dict[str, Any]) -> None:
         """Make the directory with its config and an empty CSV (header only)."""
@@ -90,24 +94,46 @@ class RunDir:
 
     def read_csv(self) -> list[dict[str, str]]:
         """The episode rows as written (strings); [] when absent."""
-        if not self.csv_file.is_file():
-            return []
-        try:
-            with open(self.csv_file, newline="", encoding="utf-8") as f:
-                return list(csv.DictReader(f))
-        except (OSError, UnicodeDecodeError, csv.Error) as exc:
-            raise ConfigError(self.csv_file, None, f"a readable episode log ({exc})") from None
+        return self.episodes_log.read()
 
     def rewrite_csv(self, rows: Sequence[dict[str, Any]]) -> None:
         """Replace the CSV atomically (resume drops rows past the checkpoint)."""
-        buf = io.StringIO()
-        writer = csv.DictWriter(buf, fieldnames=CSV_FIELDS, lineterminator="\n")
-        writer.writeheader()
-        writer.writerows(rows)
-        data = buf.getvalue().encode()
-        write_atomically(self.csv_file, lambda f: f.write(data))
+        self.episodes_log.rewrite(rows)
 
     def append_csv(self, row: dict[str, Any]) -> None:
         """One finished episode; flushed at once so a crash loses at most the row being written."""
-        with open(self.csv_file, "a", newline="", encoding="utf-8") as f:
-            csv.DictWriter(f, fieldnames=CSV_FIELDS, lineterminator="\n").writerow(row)
+        self.episodes_log.append(row)
+
+
+class CsvLog:
+    """A CSV file of fixed columns that grows a row at a time (episodes.csv, validation.csv)."""
+
+    def __init__(self, path: Path, fields: Sequence[str]) -> None:
+        self.path = path
+        self.fields = tuple(fields)
+
+    def read(self) -> list[dict[str, str]]:
+        """The rows as written (strings); [] when absent."""
+        if not self.path.is_file():
+            return []
+        try:
+            with open(self.path, newline="", encoding="utf-8") as f:
+                return list(csv.DictReader(f))
+        except (OSError, UnicodeDecodeError, csv.Error) as exc:
+            raise ConfigError(self.path, None, f"a readable log ({exc})") from None
+
+    def rewrite(self, rows: Sequence[dict[str, Any]]) -> None:
+        """Replace the file atomically with the header and ``rows``."""
+        buf = io.StringIO()
+        writer = csv.DictWriter(buf, fieldnames=self.fields, lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(rows)
+        data = buf.getvalue().encode()
+        write_atomically(self.path, lambda f: f.write(data))
+
+    def append(self, row: dict[str, Any]) -> None:
+        """One row, flushed at once (the header first when the file is new)."""
+        if not self.path.is_file():
+            self.rewrite([])
+        with open(self.path, "a", newline="", encoding="utf-8") as f:
+            csv.DictWriter(f, fieldnames=self.fields, lineterminator="\n").writerow(row)

@@ -12,6 +12,11 @@ purpose             spawn_key                   stream
 :data:`REPLAY`      ``(3,)``                    the replay sampler's Generator
 ==================  ==========================  =====================================================
 
+Validation episodes (:mod:`~redcrl_jsbsim.runner.validation`) are not drawn from the run's seed: they are the
+fixed env seeds ``validation_seed + i`` inside :data:`VALIDATION_SEEDS` (3000..3999), the same for every run,
+so validations of different runs compare; no test set of the project uses them (tests 1000..1099, the shipped
+policies' selection 2000..2149, their test 5000..5019), and validation draws nothing from the streams above.
+
 Scheme 1 (:data:`LEGACY_SCHEME`, checkpoints without ``run.seeding``) is how runs were seeded before:
 episodes ``SeedSequence([seed, e])``, agent ``SeedSequence(seed)``, replay ``SeedSequence([seed, 1])``,
 workers as in scheme 2. numpy pads entropy with zeros, so ``SeedSequence(seed) == SeedSequence([seed, 0])``:
@@ -22,6 +27,11 @@ episode 1's env. It is kept only so that such a run resumes with the seeds it st
 from __future__ import annotations
 
 import numpy as np
+
+from redcrl_jsbsim.agent.config import VALIDATION_SEEDS
+
+__all__ = ["AGENT", "EPISODES", "LEGACY_SCHEME", "REPLAY", "SCHEME", "SCHEMES", "VALIDATION_SEEDS", "WORKERS",
+           "agent_seeds", "episode_seed", "replay_seeds", "validation_seeds", "worker_episode_seed", "worker_seeds"]
 
 EPISODES, AGENT, WORKERS, REPLAY = 0, 1, 2, 3
 """First spawn-key word of each purpose (scheme 2)."""
@@ -60,3 +70,8 @@ def worker_seeds(seed: int, start: int) -> np.random.SeedSequence:
 def worker_episode_seed(seed: int, start: int, k: int) -> int:
     """The env seed of the ``k``-th episode of worker start ``start`` (both schemes)."""
     return int(_child(seed, WORKERS, start, k).generate_state(1)[0])
+
+
+def validation_seeds(first: int, episodes: int) -> range:
+    """The env seeds of a validation of ``episodes`` episodes from ``first`` (the config's ``validation_seed``)."""
+    return range(first, first + episodes)

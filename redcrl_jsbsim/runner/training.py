@@ -42,7 +42,7 @@ from tqdm import tqdm
 
 from redcrl_jsbsim.agent.agent import Agent
 from redcrl_jsbsim.agent.checkpoint import load_checkpoint, write_checkpoint
-from redcrl_jsbsim.agent.config import AgentConfig, apply_overrides
+from redcrl_jsbsim.agent.config import AgentConfig, apply_overrides, fill_absent
 from redcrl_jsbsim.agent.parts import build_curriculum, build_replay, curriculum_factor
 from redcrl_jsbsim.agent.replay import MFTEReplay
 from redcrl_jsbsim.agent.replay.stage_switch import settle_successes
@@ -55,6 +55,8 @@ from redcrl_jsbsim.runner.resume import check_run_fields
 from redcrl_jsbsim.runner.run_dir import RunDir
 from redcrl_jsbsim.runner.seeding import SCHEME, agent_seeds, episode_seed, replay_seeds
 from redcrl_jsbsim.runner.train_log import EpisodeSummary, StopOnInterrupt, log_episode
+from redcrl_jsbsim.runner.validation import Validation, ValidationState
+from redcrl_jsbsim.runner.validators import Validator, local_validator
 
 
 class Trainer:
@@ -105,6 +107,8 @@ class Trainer:
         """Observers of the in-process episodes besides the learner (recorder, MAVLink link); closed with it."""
         self.worker_starts = 0
         """Rollout workers started over all sessions (each start gets its own seeds)."""
+        self.validation = ValidationState()
+        """The bookkeeping of the run's validations (:mod:`~redcrl_jsbsim.runner.validation`)."""
         self._learning = InProcessLearning(self)
         self._loss_sums = np.zeros(3)
         self._loss_counts = np.zeros(3)
@@ -173,6 +177,11 @@ class Trainer:
         return dict(zip(("critic", "actor", "q_mean"), means.tolist()))
 
     # -- checkpoints ------------------------------------------------------------------
+    def run_section(self) -> dict[str, Any]:
+        """The checkpoint's ``run``: what the run trains on, its seed and seeding scheme."""
+        return {"scenario": self.scenario, "scenario_sha256": self.scenario_sha256, "seed": self.seed,
+                "seeding": self.seeding, **({"init_from": self.init_from} if self.init_from else {})}
+
     def state_dict(self) -> dict[str, Any]:
         return {
             "algo": self.config.algo,
@@ -183,11 +192,11 @@ class Trainer:
             "replay": self.replay.state_dict(),
             "replay_rng": self.replay_rng.bit_generator.state,
             "curriculum": self.curriculum.state_dict(),
-            "run": {"scenario": self.scenario, "scenario_sha256": self.scenario_sha256, "seed": self.seed,
-                    "seeding": self.seeding, **({"init_from": self.init_from} if self.init_from else {})},
+            "run": self.run_section(),
             "progress": {"episode": self.episode, "env_steps": self.env_steps, "wall_s": self.wall_s,
                          "worker_starts": self.worker_starts},
             "torch_rng": torch.get_rng_state(),
+            "validation": self.validation.state_dict(),
         }
 
     def save(self, path: Path) -> None:
@@ -202,6 +211,8 @@ class Trainer:
             self.curriculum.load_state_dict(state["curriculum"])
             self.replay_rng.bit_generator.state = state["replay_rng"]
             torch.set_rng_state(state["torch_rng"])
+            if "validation" in state:  # absent in checkpoints written before validation existed
+                self.validation.load_state_dict(state["validation"])
             progress = state["progress"]
         except ConfigError as exc:
             raise ConfigError(source, exc.field, exc.expected) from None
@@ -222,7 +233,7 @@ class Trainer:
         """:meth:`from_checkpoint` of a checkpoint already read from ``path`` by :func:`load_checkpoint`."""
         if not isinstance(state["config"], dict):
             raise ConfigError(path, "config", "a mapping of hyper-parameters")
-        config = apply_overrides(AgentConfig(), state["config"], f"{path} (config)")
+        config = apply_overrides(AgentConfig(), fill_absent(state["config"]), f"{path} (config)")
         run = check_run_fields(state, path)
         trainer = cls(config, run["scenario"], run["seed"], device, run["seeding"])
         if run.get("scenario_sha256") not in (None, trainer.scenario_sha256):
@@ -250,10 +261,12 @@ class EpisodeFeed(Protocol):
 
 
 def train(trainer: Trainer, run: RunDir, episodes: int, progress: bool = True, max_wall_s: float | None = None,
-          feed: EpisodeFeed | None = None) -> str:
+          feed: EpisodeFeed | None = None, validator: Validator | None = None) -> str:
     """Train until ``episodes`` episodes in total, or until the run's training wall time (summed over resumes)
-    reaches ``max_wall_s``; returns "done", "out of time" or "interrupted" (a checkpoint is written in all three).
-    Episodes come from ``feed`` (rollout workers) or, by default, from the trainer itself."""
+    reaches ``max_wall_s``, or until validation stops it early; returns "done", "out of time", "early stop" or
+    "interrupted" (a checkpoint is written in all four). Episodes come from ``feed`` (rollout workers) or, by
+    default, from the trainer itself; validations (``validate_every`` > 0) are played by ``validator``, by default
+    on this machine's spare cores (:func:`~redcrl_jsbsim.runner.validators.local_validator`)."""
     from torch.utils.tensorboard import SummaryWriter
 
     feed = feed or trainer
@@ -261,11 +274,18 @@ def train(trainer: Trainer, run: RunDir, episodes: int, progress: bool = True, m
     writer = SummaryWriter(str(run.tb_dir), purge_step=trainer.env_steps or None)
     bar = tqdm(total=episodes, initial=min(trainer.episode, episodes), desc=f"train {cfg.algo}", unit="ep",
                disable=not progress, dynamic_ncols=True)
+    validation = None
+    if cfg.validate_every:
+        validation = Validation(trainer, run, validator or local_validator(cfg, 0, tqdm.write))
+        tqdm.write(f"validation: {cfg.validation_episodes} episodes every {cfg.validate_every} episodes, "
+                   f"{validation.validator.description}")
     status = "done"
     last_updates, last_wall = trainer.updates, trainer.wall_s
     try:
         with StopOnInterrupt(trainer):
-            while trainer.episode < episodes:
+            if validation is not None:
+                validation.step(writer)  # a resumed run plays the validation in flight at its checkpoint again
+            while trainer.episode < episodes and not trainer.validation.stopped:
                 if max_wall_s is not None and trainer.wall_s >= max_wall_s:
                     status = "out of time"
                     break
@@ -278,16 +298,25 @@ def train(trainer: Trainer, run: RunDir, episodes: int, progress: bool = True, m
                 last_updates, last_wall = summary.updates, summary.wall_s
                 log_episode(writer, trainer, summary, ups)
                 bar.update(1)
-                bar.set_postfix(DSR=f"{summary.dsr_reported:.2f}", stage=f"{summary.stage + 1}/"
-                                f"{trainer.curriculum.n_stages}", stage_DSR=f"{summary.dsr_stage:.2f}",
-                                ret=f"{summary.ret:.1f}", upd_s=f"{ups:.0f}")
                 if trainer.stop_requested:
                     status = "interrupted"
                     break
+                if validation is not None:
+                    validation.step(writer)
+                bar.set_postfix(DSR=f"{summary.dsr_reported:.2f}", stage=f"{summary.stage + 1}/"
+                                f"{trainer.curriculum.n_stages}", stage_DSR=f"{summary.dsr_stage:.2f}",
+                                ret=f"{summary.ret:.1f}", upd_s=f"{ups:.0f}",
+                                **(validation.postfix() if validation is not None else {}))
                 if trainer.episode % cfg.checkpoint_every == 0 or trainer.episode == 1:
                     trainer.save(run.checkpoint_file)  # also after the first episode: every run can resume
+            if trainer.validation.stopped:
+                status = "early stop"
+            elif validation is not None and status != "interrupted":
+                validation.finish(writer)
         trainer.save(run.checkpoint_file)
     finally:
+        if validation is not None:
+            validation.close()
         bar.close()
         writer.close()
     return status

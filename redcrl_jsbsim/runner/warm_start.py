@@ -80,5 +80,5 @@ def _load_networks(learner: TD3, state: dict[str, Any], file: Path) -> None:
 
 
 def _load_actor(learner: TD3, weights: dict[str, Any]) -> None:
-    learner.actor.load_state_dict(weights)
+    learner.load_eval_actor(weights)  # an EMA actor starts at the copied one
     learner.actor_target.load_state_dict(weights)

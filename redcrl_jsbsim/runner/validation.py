@@ -1,0 +1,239 @@
+"""Validation inside training, the best policy kept, early stopping.
+
+Every ``validate_every`` training episodes the learner takes a snapshot of its agent (the acting actor: the
+EMA actor when ``actor_ema_tau`` > 0) and hands it to a :mod:`validator <redcrl_jsbsim.runner.validators>`,
+which plays ``validation_episodes`` deterministic episodes (no exploration noise) at the scenario's own R_det
+on the fixed seeds ``validation_seed + i`` (3000..3999, :mod:`~redcrl_jsbsim.runner.seeding`) while the
+learner goes on. A validation started at episode ``k`` is applied at episode ``k + validate_every`` (the learner
+waits there only if it is not done yet) and once more at the end of the run (a last snapshot is validated
+there and waited for): its row goes to ``validation.csv``, its scalars to TensorBoard (``eval/``), and if it is
+the best so far the snapshot is written to ``ckpt/best.pt`` and ``best_policy.pt``. When and where it was
+played never changes the run, and it draws from none of the run's random streams: episodes.csv is the same
+with validation on or off.
+
+Best: the highest validation SR; an equal SR with a shorter mean time to success also counts (a later
+validation must be strictly better). Early stopping: the run ends once a validation's SR reaches
+``early_stop_sr``, or after ``patience`` validations in a row without a new best (no further validation then).
+
+The checkpoint keeps this bookkeeping and the snapshot of the validation in flight, so ``--resume`` plays that
+one again and continues exactly (validation.csv is cut back to the checkpoint's rows). The best files are only
+ever replaced by a better validation: after a crash they may hold a better one, from episodes played after
+the checkpoint, which a resumed run keeps unless it does better.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import time
+from typing import TYPE_CHECKING, Any
+
+from tqdm import tqdm
+
+from redcrl_jsbsim.agent.checkpoint import BEST_FILE, load_checkpoint, write_checkpoint
+from redcrl_jsbsim.atomic import write_atomically
+from redcrl_jsbsim.env.termination import REASONS
+from redcrl_jsbsim.errors import ConfigError
+from redcrl_jsbsim.runner.evaluation import summarize
+from redcrl_jsbsim.runner.run_dir import CsvLog, RunDir
+from redcrl_jsbsim.runner.validators import ValidationJob, Validator
+
+if TYPE_CHECKING:
+    from redcrl_jsbsim.runner.training import Trainer
+
+VALIDATION_CSV = "validation.csv"
+BEST_POLICY_FILE = "best_policy.pt"
+FAILURES = tuple(r for r in REASONS if r != "success")
+FIELDS = ("episode", "updates", "env_steps", "wall_s", "episodes", "successes", "sr", "sr_low", "sr_high",
+          "mean_time_to_success_s", *FAILURES, "best", "applied_at", "waited_s")
+"""validation.csv: the snapshot's episode, updates, steps and training wall time; SR with its 95 % Wilson interval;
+episodes per end reason; whether it became the best; the episode it was applied at; how long the learner waited
+for it (0 when it was done in time; in-process: all of it)."""
+TIMING_FIELDS = ("wall_s", "waited_s")
+Z95 = 1.959963984540054
+
+
+def wilson_interval(successes: int, n: int, z: float = Z95) -> tuple[float, float]:
+    """The Wilson score interval of a success rate (95 % by default)."""
+    if n == 0:
+        return math.nan, math.nan
+    p, z2 = successes / n, z * z
+    centre = (p + z2 / (2 * n)) / (1 + z2 / n)
+    half = z / (1 + z2 / n) * math.sqrt(p * (1 - p) / n + z2 / (4 * n * n))
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def better(new: dict[str, Any], old: dict[str, Any] | None) -> bool:
+    """The best-policy rule: a higher SR, or the same SR with a shorter mean time to success."""
+    if old is None:
+        return True
+    if new["sr"] != old["sr"]:
+        return new["sr"] > old["sr"]
+    tts = lambda r: math.inf if math.isnan(r["mean_time_to_success_s"]) else r["mean_time_to_success_s"]  # noqa: E731
+    return tts(new) < tts(old)
+
+
+def _identity(record: dict[str, Any] | None) -> tuple[Any, ...] | None:
+    """Which validation a record is (NaN-free, so two records of one validation compare equal)."""
+    return None if record is None else (record["episode"], record["updates"], record["successes"])
+
+
+class ValidationState:
+    """What a checkpoint keeps of a run's validations."""
+
+    def __init__(self) -> None:
+        self.pending: dict[str, Any] | None = None
+        """The snapshot in flight: episode, env_steps, updates, wall_s and the agent's state."""
+        self.best: dict[str, Any] | None = None
+        self.since_best = 0
+        self.rows = 0
+        """Rows of validation.csv."""
+        self.last: dict[str, Any] | None = None
+        """The last validation applied."""
+        self.stopped: str | None = None
+        """Why the run stopped early (None: it did not)."""
+
+    def state_dict(self) -> dict[str, Any]:
+        return {"pending": self.pending, "best": self.best, "since_best": self.since_best, "rows": self.rows,
+                "last": self.last, "stopped": self.stopped}
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        self.pending, self.best, self.last = state["pending"], state["best"], state["last"]
+        self.since_best, self.rows, self.stopped = int(state["since_best"]), int(state["rows"]), state["stopped"]
+
+
+class Validation:
+    """Drives a run's validations from :func:`~redcrl_jsbsim.runner.training.train`; close it to end its
+    validator."""
+
+    def __init__(self, trainer: Trainer, run: RunDir, validator: Validator) -> None:
+        self.trainer, self.run, self.validator = trainer, run, validator
+        self.state: ValidationState = trainer.validation
+        self.log = CsvLog(run.path / VALIDATION_CSV, FIELDS)
+        self.best_file = run.checkpoint_file.with_name(BEST_FILE)
+        self.policy_file = run.path / BEST_POLICY_FILE
+        self.on_disk = load_checkpoint(self.best_file).get("validation") if self.best_file.is_file() else None
+        if self.on_disk is not None and _identity(self._policy_card()) != _identity(self.on_disk):
+            self._export()  # killed between the two files: the policy file follows the checkpoint
+        self.log.rewrite(self.log.read()[: self.state.rows])  # rows after the checkpoint are played again
+        self._running: int | None = None
+        """The episode of the snapshot the validator has (None: nothing started in this session)."""
+        self._launch_s = 0.0
+
+    # -- the loop's calls --------------------------------------------------------------
+    def step(self, writer: Any) -> None:
+        """At the start of a session and after every booked episode: apply the validation that is due, start
+        the next one."""
+        st, every, episode = self.state, self.trainer.config.validate_every, self.trainer.episode
+        if st.pending is not None and episode >= st.pending["episode"] + every:
+            self._apply(writer, episode)
+        if not st.stopped and st.pending is None and episode > 0 and episode % every == 0 and not self._done(episode):
+            self._start()
+        if st.pending is not None and self._running != st.pending["episode"]:
+            self._launch()  # the one in flight at the checkpoint: played again
+
+    def finish(self, writer: Any) -> None:
+        """The end of the run: apply the one in flight, and validate the last snapshot unless it was."""
+        for last in (False, True):
+            if self.state.stopped:
+                return
+            if last and not self._done(self.trainer.episode):
+                self._start()
+            if self.state.pending is not None:
+                if self._running != self.state.pending["episode"]:
+                    self._launch()
+                self._apply(writer, self.trainer.episode)
+
+    def close(self) -> None:
+        self.validator.close()
+
+    def postfix(self) -> dict[str, str]:
+        """The progress bar's entry: the last validation SR."""
+        return {} if self.state.last is None else {"val_SR": f"{self.state.last['sr']:.2f}"}
+
+    # -- inside ------------------------------------------------------------------------
+    def _done(self, episode: int) -> bool:
+        return self.state.last is not None and self.state.last["episode"] == episode
+
+    def _start(self) -> None:
+        t = self.trainer
+        self.state.pending = {"episode": t.episode, "env_steps": t.env_steps, "updates": t.updates,
+                              "wall_s": t.wall_s, "agent": copy.deepcopy(t.agent.state_dict())}
+
+    def _launch(self) -> None:
+        t, snap = self.trainer, self.state.pending
+        assert snap is not None
+        learner = snap["agent"]["learner"]
+        actor = learner.get("actor_ema", learner["actor"])
+        cfg = t.config
+        started = time.perf_counter()
+        self.validator.start(ValidationJob(cfg.to_dict(), t.scenario, {k: v.detach().cpu().numpy().copy()
+                                                                        for k, v in actor.items()},
+                                           cfg.validation_seed, cfg.validation_episodes))
+        self._running = snap["episode"]
+        self._launch_s = time.perf_counter() - started  # an in-process validation plays here
+        t.wall_s += self._launch_s
+
+    def _apply(self, writer: Any, at: int) -> None:
+        st, t, cfg = self.state, self.trainer, self.trainer.config
+        snap = st.pending
+        assert snap is not None
+        started = time.perf_counter()
+        s = summarize(self.validator.result())
+        t.wall_s += time.perf_counter() - started  # the learner's wait is training wall time
+        waited = time.perf_counter() - started + self._launch_s
+        low, high = wilson_interval(s.successes, s.episodes)
+        record = {**{k: snap[k] for k in ("episode", "updates", "env_steps", "wall_s")},
+                  "minutes": round(snap["wall_s"] / 60.0, 3), "episodes": s.episodes, "successes": s.successes,
+                  "sr": s.success_rate, "sr_low": low, "sr_high": high,
+                  "mean_time_to_success_s": s.mean_time_to_success_s, "reasons": dict(s.reasons),
+                  "seeds": f"{cfg.validation_seed}..{cfg.validation_seed + cfg.validation_episodes - 1}"}
+        improved = better(record, st.best)
+        if improved:
+            st.best, st.since_best = record, 0
+            self._keep_best(snap, record)
+        else:
+            st.since_best += 1
+        st.pending, st.last = None, record
+        self._running = None
+        st.rows += 1
+        self.log.append({**{k: record[k] for k in FIELDS if k in record}, "wall_s": round(snap["wall_s"], 3),
+                         **{r: s.reasons.get(r, 0) for r in FAILURES}, "best": int(improved), "applied_at": at,
+                         "waited_s": round(waited, 3)})
+        for tag, value in (("success_rate", s.success_rate), ("sr_low", low), ("sr_high", high),
+                           ("mean_time_to_success_s", s.mean_time_to_success_s), ("best_sr", st.best["sr"]),
+                           ("snapshot_episode", snap["episode"])):
+            writer.add_scalar(f"eval/{tag}", value, t.env_steps)
+        tqdm.write(f"validation of episode {snap['episode']}: SR {s.success_rate:.1%} [{low:.1%}, {high:.1%}] over "
+                   f"{s.episodes} episodes" + (" (best so far)" if improved else f" (best {st.best['sr']:.1%})"))
+        if cfg.early_stop_sr is not None and s.success_rate >= cfg.early_stop_sr:
+            st.stopped = f"validation SR {s.success_rate:.1%} reached early_stop_sr {cfg.early_stop_sr:g}"
+        elif cfg.patience and st.since_best >= cfg.patience:
+            st.stopped = f"{st.since_best} validations without a new best (patience {cfg.patience})"
+
+    def _keep_best(self, snap: dict[str, Any], record: dict[str, Any]) -> None:
+        """ckpt/best.pt and best_policy.pt, unless the files hold a better validation (from a lost timeline)."""
+        if self.on_disk is not None and not better(record, self.on_disk):
+            return
+        t = self.trainer
+        state = {"algo": t.config.algo, "obs_dim": t.agent.obs_dim, "act_dim": t.agent.act_dim,
+                 "config": t.config.to_dict(), "agent": snap["agent"], "run": t.run_section(),
+                 "progress": {"episode": snap["episode"], "env_steps": snap["env_steps"], "wall_s": snap["wall_s"],
+                              "worker_starts": t.worker_starts},
+                 "validation": record}
+        write_atomically(self.best_file, lambda f: write_checkpoint(f, state))
+        self.on_disk = record
+        self._export()
+
+    def _export(self) -> None:
+        from redcrl_jsbsim.policy import export_policy
+
+        export_policy(self.best_file, self.policy_file)
+
+    def _policy_card(self) -> dict[str, Any] | None:
+        from redcrl_jsbsim.policy import read_card
+
+        try:
+            return read_card(self.policy_file).get("validation") if self.policy_file.is_file() else None
+        except ConfigError:
+            return None

@@ -1,0 +1,164 @@
+"""Where a training run's validations are played: evaluation processes beside the learner, or the learner's
+own process when no core is spare (Ray actors: :class:`~redcrl_jsbsim.runner.ray_pool.RayValidator`).
+
+A validator plays one :class:`ValidationJob` at a time: :meth:`start` hands it over and returns at once (the
+in-process one plays it there and then), :meth:`result` waits for its episodes, in seed order. Each job is a
+deterministic policy on fixed seeds, so every validator gives the same results for it
+(:mod:`~redcrl_jsbsim.runner.parallel_eval`): where it ran never changes a run.
+"""
+
+from __future__ import annotations
+
+import functools
+import os
+import threading
+from collections.abc import Callable
+from typing import Any, NamedTuple, Protocol
+
+import gymnasium as gym
+import numpy as np
+import torch
+
+from redcrl_jsbsim.agent.agent import Agent
+from redcrl_jsbsim.agent.config import AgentConfig, apply_overrides
+from redcrl_jsbsim.runner.evaluation import iter_episodes
+from redcrl_jsbsim.runner.parallel_eval import iter_parallel_episodes
+from redcrl_jsbsim.runner.rollout import EpisodeResult, env_for
+
+
+class ValidationJob(NamedTuple):
+    """One validation: the actor's weights (CPU arrays) and the seeds (plain types: it crosses processes)."""
+
+    config: dict[str, Any]
+    scenario: str
+    actor: dict[str, np.ndarray]
+    seed: int
+    """The first seed; episode ``i`` is reset with ``seed + i`` at the scenario's own R_det."""
+    episodes: int
+
+
+def validation_policy(config: dict[str, Any], actor: dict[str, np.ndarray], env: gym.Env) -> Agent:
+    """A CPU agent acting deterministically with ``actor`` (picklable through functools.partial)."""
+    agent = Agent(apply_overrides(AgentConfig(), config, "validation config"), env.observation_space.shape[0],
+                  env.action_space.shape[0], torch.device("cpu"), seed=0)
+    agent.learner.load_eval_actor({k: torch.from_numpy(v) for k, v in actor.items()})
+    return agent
+
+
+def play_job(job: ValidationJob, first: int = 0, count: int | None = None,
+             env: gym.Env | None = None) -> list[EpisodeResult]:
+    """Episodes ``first .. first + count - 1`` of ``job`` (all by default) in this process, on ``env`` or a new
+    env of the job's scenario."""
+    count = job.episodes - first if count is None else count
+    own = env is None
+    env = env_for(job.scenario) if env is None else env
+    try:
+        played = iter_episodes(env, validation_policy(job.config, job.actor, env), count, job.seed + first,
+                               progress=False)
+        return [r._replace(episode=r.episode + first) for r in played]
+    finally:
+        if own:
+            env.close()
+
+
+class Validator(Protocol):
+    """Plays one validation at a time."""
+
+    description: str
+    """Where it plays them (printed when the run starts)."""
+
+    def start(self, job: ValidationJob) -> None: ...
+
+    def result(self) -> list[EpisodeResult]: ...
+
+    def close(self) -> None: ...
+
+
+class InProcessValidator:
+    """Plays each validation in the learner's process when it starts (the learner waits for it)."""
+
+    description = "in the learner's process (no spare core), which waits for each validation"
+
+    def __init__(self) -> None:
+        self._env: gym.Env | None = None
+        self._results: list[EpisodeResult] = []
+
+    def start(self, job: ValidationJob) -> None:
+        if self._env is None:
+            self._env = env_for(job.scenario)
+        self._results = play_job(job, env=self._env)
+
+    def result(self) -> list[EpisodeResult]:
+        return self._results
+
+    def close(self) -> None:
+        if self._env is not None:
+            self._env.close()
+            self._env = None
+
+
+class ProcessValidator:
+    """Plays each validation on ``processes`` evaluation processes (:func:`iter_parallel_episodes`), driven by a
+    background thread that only waits on their pipes, so the learner goes on learning meanwhile."""
+
+    def __init__(self, processes: int, report: Callable[[str], None]) -> None:
+        self.processes = processes
+        self.description = f"on {processes} evaluation process{'es' if processes > 1 else ''} beside the learner"
+        self._report = report
+        self._thread: threading.Thread | None = None
+        self._cancel = threading.Event()
+        self._results: list[EpisodeResult] = []
+        self._error: BaseException | None = None
+
+    def start(self, job: ValidationJob) -> None:
+        self.close()
+        self._cancel = threading.Event()
+        self._results, self._error = [], None
+        self._thread = threading.Thread(target=self._play, args=(job, self._cancel), name="validation", daemon=True)
+        self._thread.start()
+
+    def _play(self, job: ValidationJob, cancel: threading.Event) -> None:
+        make = functools.partial(env_for, job.scenario), functools.partial(validation_policy, job.config, job.actor)
+        episodes = iter_parallel_episodes(*make, job.episodes, job.seed, None, self.processes, self._report)
+        try:
+            for result in episodes:
+                if cancel.is_set():
+                    break
+                self._results.append(result)
+        except BaseException as exc:  # handed to the learner by result()
+            self._error = exc
+        finally:
+            episodes.close()  # ends the evaluation processes
+
+    def result(self) -> list[EpisodeResult]:
+        thread = self._thread
+        while thread is not None and thread.is_alive():
+            thread.join(0.1)  # in steps: the learner's signal handlers (Ctrl-C) still run
+        if self._error is not None:
+            raise self._error
+        return self._results
+
+    def close(self) -> None:
+        """Abandon the validation in flight (its processes end after their current episode)."""
+        if self._thread is not None:
+            self._cancel.set()
+            self._thread.join()
+            self._thread = None
+
+
+def usable_cores() -> int:
+    """The cores this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not Linux
+        return os.cpu_count() or 1
+
+
+def local_validator(config: AgentConfig, workers: int, report: Callable[[str], None],
+                    cores: int | None = None) -> Validator:
+    """Evaluation processes on the cores left by the learner and its ``workers`` rollout workers (at most one per
+    validation episode), or the learner's process when none is left."""
+    spare = (usable_cores() if cores is None else cores) - 1 - workers
+    if spare < 1:
+        return InProcessValidator()
+    return ProcessValidator(min(spare, config.validation_episodes), report)
