@@ -9,8 +9,8 @@ import torch
 
 from redcrl_jsbsim.agent.agent import Agent
 from redcrl_jsbsim.agent.presets import make_config
-from redcrl_jsbsim.runner.seeding import (LEGACY_SCHEME, SCHEME, agent_seeds, episode_seed, replay_seeds,
-                                          worker_episode_seed, worker_seeds)
+from redcrl_jsbsim.runner.seeding import (LEGACY_SCHEME, SCHEME, VALIDATION_SEEDS, agent_seeds, episode_seed,
+                                          replay_seeds, validation_seeds, worker_episode_seed, worker_seeds)
 from agent_support import SMALL
 
 SEEDS = (0, 5, 11, 2**63 - 1)
@@ -58,3 +58,19 @@ def test_the_legacy_scheme_is_the_one_runs_used_before() -> None:
         np.random.SeedSequence([11, 1]).generate_state(4).tolist()
     # workers were children (2, n[, k]) already: the same in both schemes
     assert worker_seeds(11, 1).generate_state(1)[0] == np.random.SeedSequence(11, spawn_key=(2, 1)).generate_state(1)[0]
+
+
+@pytest.mark.parametrize("seed", (*range(8), 11, 2**63 - 1))
+def test_validation_seeds_are_disjoint_from_every_other_stream(seed: int) -> None:
+    """Validation plays fixed env seeds 3000..3999: no training episode (in-process or a worker's) is seeded
+    with one, and no test set of the project (tests 1000..1099, the shipped policies' selection 2000..2149,
+    their test 5000..5019) reaches them."""
+    validation = set(VALIDATION_SEEDS)
+    assert set(validation_seeds(3000, 50)) <= validation and min(validation) == 3000 and max(validation) == 3999
+    training = {episode_seed(seed, e) for e in range(5000)}
+    training |= {episode_seed(seed, e, LEGACY_SCHEME) for e in range(2000)}
+    training |= {worker_episode_seed(seed, start, k) for start in range(8) for k in range(500)}
+    streams = {*agent_seeds(seed).generate_state(3).tolist(), int(replay_seeds(seed).generate_state(1)[0])}
+    assert not validation & (training | streams)
+    for tests in (range(1000, 1100), range(2000, 2150), range(5000, 5020)):
+        assert not validation & set(tests)

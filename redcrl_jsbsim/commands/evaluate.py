@@ -33,7 +33,7 @@ from redcrl_jsbsim.paths import RUNS_DIR
 from redcrl_jsbsim.policy import acting_file
 from redcrl_jsbsim.runner import EpisodeObserver, EpisodeResult, Policy, format_summary, iter_episodes, summarize
 from redcrl_jsbsim.runner.comparison import write_comparison
-from redcrl_jsbsim.runner.evaluation import with_progress
+from redcrl_jsbsim.runner.evaluation import with_progress, write_evaluation
 from redcrl_jsbsim.runner.parallel_eval import iter_parallel_episodes
 from redcrl_jsbsim.runner.rollout import env_for
 from redcrl_jsbsim.runner.plots import plot_sweep
@@ -65,8 +65,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--test-episodes", type=non_negative_int, default=0, metavar="N",
                         help="with --runs: test each run's checkpoint on N episodes for Table 3 and AIT (default: 0)")
     parser.add_argument("--out", metavar="DIR", default=None,
-                        help="where --runs writes its tables and plot (default: runs/comparison) and "
-                             "--threat-sweep / --sweep their tables (only when given)")
+                        help="where --runs writes its tables and plot (default: runs/comparison), "
+                             "--threat-sweep / --sweep their tables and a plain evaluation its episodes.csv and "
+                             "summary.json (only when given)")
     parser.add_argument("--scenario", default="lrgde_default",
                         help="scenario YAML file or a name in scenarios/ (default: %(default)s)")
     parser.add_argument("--episodes", type=positive_int, default=100, help="number of episodes (default: 100)")
@@ -75,7 +76,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--n-threats", type=non_negative_int, default=None, help="override the scenario's number of threats")
     parser.add_argument("--r-det-m", type=positive_float, default=None, help="override the detection range R_det (m)")
     parser.add_argument("--record", metavar="DIR", default=None,
-                        help="save every episode to DIR/episode_<i>_seed_<s>.npz (replay: python -m redcrl_jsbsim.replay)")
+                        help="save every episode to DIR/episode_<i>_seed_<s>.npz (replay: python -m redcrl_jsbsim.replay); "
+                             "with --workers each process records the episodes it plays, the same files")
     parser.add_argument("--mavlink", metavar="ENDPOINT", default=None,
                         help="stream live to a ground station, e.g. udpout:127.0.0.1:14550 (QGroundControl)")
     parser.add_argument("--workers", type=non_negative_int, default=0, metavar="N",
@@ -114,16 +116,24 @@ def make_policy(args: argparse.Namespace, env: gym.Env) -> Policy:
     return RandomPolicy(env.action_space, seed=args.seed)
 
 
+def recorders(directory: str) -> list[EpisodeObserver]:
+    """The recorder of ``--record DIR`` (in an evaluation process too: picklable through functools.partial)."""
+    from redcrl_jsbsim.export.observers import EpisodeRecorder
+
+    return [EpisodeRecorder(directory)]
+
+
 def make_observers(args: argparse.Namespace, env: gym.Env) -> list[EpisodeObserver]:
+    """The observers of this process's episodes (with --workers the recorders are the workers')."""
     observers: list[EpisodeObserver] = []
     if args.record is None and args.mavlink is None:
         return observers
     from redcrl_jsbsim.export.mavlink_transport import parse_endpoint
-    from redcrl_jsbsim.export.observers import EpisodeRecorder, MavlinkObserver
+    from redcrl_jsbsim.export.observers import MavlinkObserver
 
     endpoint = parse_endpoint(args.mavlink) if args.mavlink is not None else None  # fail before creating anything
-    if args.record is not None:
-        observers.append(EpisodeRecorder(args.record))
+    if args.record is not None and not args.workers:
+        observers.extend(recorders(args.record))
     if endpoint is not None:
         from redcrl_jsbsim.export.mavlink_link import MavlinkLink
 
@@ -158,13 +168,15 @@ def episodes(args: argparse.Namespace, env: gym.Env, policy: Policy, observers: 
         return lambda options, desc: iter_episodes(env, policy, args.episodes, args.seed, options, observers,
                                                    progress, desc)
     make = functools.partial(make_env, args), functools.partial(make_policy, args)
+    record = None if args.record is None else functools.partial(recorders, args.record)
     return lambda options, desc: with_progress(
-        iter_parallel_episodes(*make, args.episodes, args.seed, options, args.workers), args.episodes, progress, desc)
+        iter_parallel_episodes(*make, args.episodes, args.seed, options, args.workers, make_observers=record),
+        args.episodes, progress, desc)
 
 
 def check_workers(args: argparse.Namespace) -> None:
-    if args.workers and (args.record or args.mavlink):
-        raise ConfigError(None, "--record/--mavlink", "--workers 0: recording and streaming run in this process")
+    if args.workers and args.mavlink:
+        raise ConfigError(None, "--mavlink", "--workers 0: one live link shows one episode at a time")
     if args.workers and args.policy == "random":
         raise ConfigError(None, "--workers", "0 with --policy random (its stream runs across episodes, so "
                                              "spreading them would change them)")
@@ -213,7 +225,7 @@ def check_arguments(args: argparse.Namespace) -> None:
         raise ConfigError(None, "--n-threats", f"an integer 0..{MAX_THREATS}, got {args.n_threats}")
     if args.seed + args.episodes - 1 > MAX_SEED:
         raise ConfigError(None, "--seed", f"seeds up to {MAX_SEED} for all {args.episodes} episodes, got {args.seed}")
-    if args.runs or ((args.threat_sweep is not None or args.sweep is not None) and args.out):
+    if args.runs or args.out:
         check_output_dir(out_dir(args), "--out")
     if args.record is not None:
         check_output_dir(args.record, "--record")
@@ -258,6 +270,10 @@ def main(argv: list[str] | None = None) -> int:
         if env is not None:
             env.close()
     print(format_summary(summarize(results)))
+    if args.out:
+        about = {"policy": describe_policy(args), "scenario": args.scenario, "seeds": f"{args.seed}.."
+                 f"{args.seed + len(results) - 1}", "options": reset_options(args)}
+        print("wrote " + ", ".join(map(str, write_evaluation(Path(args.out), results, about))))
     return 0
 
 

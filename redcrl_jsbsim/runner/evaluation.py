@@ -8,14 +8,19 @@ single episode can be re-run on its own. Results come one episode at a time
 
 from __future__ import annotations
 
+import json
 import math
 from collections import Counter
+from pathlib import Path
 from typing import Any, Iterable, Iterator, NamedTuple, Sequence
 
 import gymnasium as gym
 import numpy as np
 from tqdm import tqdm
 
+from redcrl_jsbsim.atomic import write_atomically
+from redcrl_jsbsim.runner.metrics import wilson_interval
+from redcrl_jsbsim.runner.run_dir import CsvLog
 from redcrl_jsbsim.runner.rollout import EpisodeObserver, EpisodeResult, EpisodeStart, Policy, run_episode
 
 
@@ -97,3 +102,26 @@ def format_summary(s: EvaluationSummary) -> str:
         f"mean return: {s.mean_return:.2f}",
         f"AIT: {s.ait_ms:.3f} ms per decision",
     ))
+
+
+EPISODE_FIELDS = ("episode", "seed", "reason", "success", "threat_index", "steps", "time_s", "return",
+                  "final_distance_m", "r_det_m")
+"""The columns of an evaluation's episodes.csv (``evaluate.py --out DIR``)."""
+
+
+def write_evaluation(out: Path, results: Sequence[EpisodeResult], about: dict[str, Any]) -> list[Path]:
+    """``out/episodes.csv`` (one row per episode) and ``out/summary.json`` (:func:`summarize` with the SR's 95 %
+    Wilson interval, and ``about``: what was evaluated), both written atomically; returns the two paths."""
+    rows = [{"episode": r.episode, "seed": r.seed, "reason": r.reason, "success": int(r.success),
+             "threat_index": r.threat_index, "steps": r.steps, "time_s": round(r.sim_time_s, 6),
+             "return": round(r.episode_return, 6), "final_distance_m": round(r.final_distance_m, 3),
+             "r_det_m": r.r_det_m} for r in results]
+    episodes = CsvLog(out / "episodes.csv", EPISODE_FIELDS)
+    episodes.rewrite(rows)
+    s = summarize(results)
+    low, high = wilson_interval(s.successes, s.episodes)
+    finite = lambda v: v if not isinstance(v, float) or math.isfinite(v) else None  # noqa: E731  (JSON has no NaN)
+    summary = {**about, **{k: finite(v) for k, v in s._asdict().items()}, "sr_low": finite(low),
+               "sr_high": finite(high)}
+    text = json.dumps(summary, indent=2) + "\n"
+    return [episodes.path, write_atomically(out / "summary.json", lambda f: f.write(text.encode()))]

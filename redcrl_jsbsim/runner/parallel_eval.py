@@ -3,7 +3,8 @@
 Episode ``i`` is reset with seed ``seed + i`` whichever process plays it, and each process builds its own env
 and policy from the two picklable factories, so a deterministic policy (scripted guidance, a trained agent
 acting without noise) gives every episode exactly as :func:`~redcrl_jsbsim.runner.evaluation.iter_episodes`
-does. Each worker plays one episode at a time; results come back in episode order.
+does. Each worker plays one episode at a time; results come back in episode order. Observers that only depend
+on the episode (a recorder naming its files by episode and seed) see the same episodes as in one process.
 
 A worker that dies (killed, out of memory, a crash in native code) is reported and replaced, and its episode
 is played again from its seed by the replacement, so the results are still those of the serial evaluation.
@@ -20,7 +21,7 @@ import queue
 import signal
 import sys
 import threading
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from multiprocessing.connection import Connection, wait
 from typing import Any
 
@@ -30,12 +31,13 @@ from tqdm import tqdm
 
 from redcrl_jsbsim.errors import WorkerFailure
 from redcrl_jsbsim.runner.piped_process import PipedProcess, build_or_leave, send_or_leave
-from redcrl_jsbsim.runner.rollout import EpisodeResult, EpisodeStart, Policy, run_episode
+from redcrl_jsbsim.runner.rollout import EpisodeObserver, EpisodeResult, EpisodeStart, Policy, run_episode
 
 MAX_DEATHS = 3
 """Worker deaths while playing one episode before the evaluation gives up."""
 
-Factories = tuple[Callable[[], gym.Env], Callable[[gym.Env], Policy]]
+ObserverFactory = Callable[[], Sequence[EpisodeObserver]]
+Factories = tuple[Callable[[], gym.Env], Callable[[gym.Env], Policy], ObserverFactory | None]
 
 
 def _worker_main(factories: Factories, starts: Connection, results: Connection) -> None:
@@ -51,11 +53,12 @@ def _worker_main(factories: Factories, starts: Connection, results: Connection) 
             os._exit(0)  # the evaluation ended or its process died: leave now, mid-episode or not
 
     threading.Thread(target=receive, daemon=True).start()
-    make_env, make_policy = factories
+    make_env, make_policy, make_observers = factories
     env = build_or_leave(make_env, "evaluation worker")
     policy = build_or_leave(lambda: make_policy(env), "evaluation worker")
+    observers = build_or_leave(make_observers, "evaluation worker") if make_observers else ()
     while True:
-        send_or_leave(results, run_episode(env, policy, todo.get()))
+        send_or_leave(results, run_episode(env, policy, todo.get(), observers))
 
 
 class _Worker(PipedProcess):
@@ -74,10 +77,12 @@ def _report_to_stderr(message: str) -> None:
 
 def iter_parallel_episodes(make_env: Callable[[], gym.Env], make_policy: Callable[[gym.Env], Policy],
                            n_episodes: int, seed: int, options: dict[str, Any] | None, workers: int,
-                           report: Callable[[str], None] = _report_to_stderr) -> Iterator[EpisodeResult]:
+                           report: Callable[[str], None] = _report_to_stderr,
+                           make_observers: ObserverFactory | None = None) -> Iterator[EpisodeResult]:
     """Episodes ``0 .. n - 1`` (seeds ``seed + i``) on ``workers`` processes, yielded in order; ``report``
-    hears of every worker that died and the one started in its place."""
-    pool = _Pool((make_env, make_policy), [EpisodeStart(i, seed + i, dict(options or {})) for i in range(n_episodes)],
+    hears of every worker that died and the one started in its place. ``make_observers`` (picklable) gives each
+    worker its observers of every episode it plays (``evaluate.py --record`` with ``--workers``)."""
+    pool = _Pool((make_env, make_policy, make_observers), [EpisodeStart(i, seed + i, dict(options or {})) for i in range(n_episodes)],
                  report)
     try:
         for _ in range(min(workers, n_episodes)):

@@ -35,6 +35,7 @@ from redcrl_jsbsim.atomic import write_atomically
 from redcrl_jsbsim.env.termination import REASONS
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.runner.evaluation import summarize
+from redcrl_jsbsim.runner.metrics import wilson_interval
 from redcrl_jsbsim.runner.run_dir import CsvLog, RunDir
 from redcrl_jsbsim.runner.validators import ValidationJob, Validator
 
@@ -50,17 +51,6 @@ FIELDS = ("episode", "updates", "env_steps", "wall_s", "episodes", "successes", 
 episodes per end reason; whether it became the best; the episode it was applied at; how long the learner waited
 for it (0 when it was done in time; in-process: all of it)."""
 TIMING_FIELDS = ("wall_s", "waited_s")
-Z95 = 1.959963984540054
-
-
-def wilson_interval(successes: int, n: int, z: float = Z95) -> tuple[float, float]:
-    """The Wilson score interval of a success rate (95 % by default)."""
-    if n == 0:
-        return math.nan, math.nan
-    p, z2 = successes / n, z * z
-    centre = (p + z2 / (2 * n)) / (1 + z2 / n)
-    half = z / (1 + z2 / n) * math.sqrt(p * (1 - p) / n + z2 / (4 * n * n))
-    return max(0.0, centre - half), min(1.0, centre + half)
 
 
 def better(new: dict[str, Any], old: dict[str, Any] | None) -> bool:
