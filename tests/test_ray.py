@@ -56,6 +56,33 @@ def test_training_on_ray_actors_finishes_episodes_and_writes_a_checkpoint(local_
     assert ray.is_initialized()  # a session it joined is left to its owner
 
 
+def test_validation_on_ray_tasks_gives_the_in_process_results(local_ray) -> None:
+    """A validation split over two Ray tasks gives, episode by episode, what one process gives."""
+    from redcrl_jsbsim.runner.validators import play_job, validation_job
+
+    trainer = Trainer(make_config("td3", {**SMALL, "validation_episodes": 5}), TINY, seed=4, device=torch.device("cpu"))
+    job = validation_job(trainer.config, trainer.scenario, trainer.agent.state_dict())
+    trainer.close()
+    validator = ray_pool.RayValidator(2)
+    validator.start(job)
+    strip = lambda results: [r._replace(act_time_s=0.0) for r in results]  # noqa: E731 (act time is wall time)
+    on_ray = strip(validator.result())
+    validator.close()
+    assert [r.seed for r in on_ray] == list(range(3000, 3005))
+    assert on_ray == strip(play_job(job))
+
+
+def test_train_on_ray_validates_in_process_without_a_spare_cpu(local_ray, tmp_path: Path,
+                                                                capsys: pytest.CaptureFixture[str]) -> None:
+    run = tmp_path / "run"
+    code = train_py.main(["--algo", "td3", "--scenario", str(TINY), "--episodes", "2", "--seed", "2", "--device",
+                          "cpu", "--no-progress", "--run-dir", str(run), "--workers", "1", "--backend", "ray",
+                          *set_flags(SMALL), "--validate-every", "2", "--validation-episodes", "2"])
+    out = capsys.readouterr().out
+    assert code == 0 and "in the learner's process (no spare core)" in out  # 2 Ray CPUs: learner + 1 worker
+    assert (run / "ckpt" / "best.pt").is_file() and len((run / "validation.csv").read_text().splitlines()) == 2
+
+
 def test_a_sweep_with_ray_workers_joins_the_one_session(local_ray, tmp_path: Path,
                                                         capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "compare"

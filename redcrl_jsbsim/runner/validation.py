@@ -37,7 +37,7 @@ from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.runner.evaluation import summarize
 from redcrl_jsbsim.runner.metrics import wilson_interval
 from redcrl_jsbsim.runner.run_dir import CsvLog, RunDir
-from redcrl_jsbsim.runner.validators import ValidationJob, Validator
+from redcrl_jsbsim.runner.validators import Validator, validation_job
 
 if TYPE_CHECKING:
     from redcrl_jsbsim.runner.training import Trainer
@@ -153,13 +153,8 @@ class Validation:
     def _launch(self) -> None:
         t, snap = self.trainer, self.state.pending
         assert snap is not None
-        learner = snap["agent"]["learner"]
-        actor = learner.get("actor_ema", learner["actor"])
-        cfg = t.config
         started = time.perf_counter()
-        self.validator.start(ValidationJob(cfg.to_dict(), t.scenario, {k: v.detach().cpu().numpy().copy()
-                                                                        for k, v in actor.items()},
-                                           cfg.validation_seed, cfg.validation_episodes))
+        self.validator.start(validation_job(t.config, t.scenario, snap["agent"]))
         self._running = snap["episode"]
         self._launch_s = time.perf_counter() - started  # an in-process validation plays here
         t.wall_s += self._launch_s

@@ -37,6 +37,14 @@ class ValidationJob(NamedTuple):
     episodes: int
 
 
+def validation_job(config: AgentConfig, scenario: str, agent_state: dict[str, Any]) -> ValidationJob:
+    """The validation of an agent snapshot (``Agent.state_dict()``): its acting actor (the EMA one when kept)."""
+    learner = agent_state["learner"]
+    actor = learner.get("actor_ema", learner["actor"])
+    return ValidationJob(config.to_dict(), scenario, {k: v.detach().cpu().numpy().copy() for k, v in actor.items()},
+                         config.validation_seed, config.validation_episodes)
+
+
 def validation_policy(config: dict[str, Any], actor: dict[str, np.ndarray], env: gym.Env) -> Agent:
     """A CPU agent acting deterministically with ``actor`` (picklable through functools.partial)."""
     agent = Agent(apply_overrides(AgentConfig(), config, "validation config"), env.observation_space.shape[0],
