@@ -17,12 +17,13 @@ import torch
 import yaml
 
 from redcrl_jsbsim.agent.checkpoint import load_checkpoint
+from redcrl_jsbsim.agent.config import ABSENT_BEFORE_VALIDATION
 from redcrl_jsbsim.paths import PROJECT_ROOT
 from redcrl_jsbsim.policy import load_policy, read_card
 from redcrl_jsbsim.runner.metrics import wilson_interval
 from redcrl_jsbsim.runner.run_dir import RunDir
 from redcrl_jsbsim.runner.validation import FAILURES, TIMING_FIELDS, better
-from agent_support import SMALL, load_script, run_cli, set_flags
+from agent_support import SMALL, TINY, edit_checkpoint, load_script, run_cli, set_flags
 
 NEAR = PROJECT_ROOT / "tests" / "data" / "near_target.yaml"
 EPISODES = 6
@@ -199,3 +200,27 @@ def test_a_resume_continues_validation_bit_for_bit(straight: Path, tmp_path: Pat
     a = load_checkpoint(cut / "ckpt" / "best.pt")["agent"]["learner"]["actor"]
     b = load_checkpoint(straight / "ckpt" / "best.pt")["agent"]["learner"]["actor"]
     assert all(torch.equal(a[k], b[k]) for k in a)
+
+
+def test_a_run_from_before_validation_resumes_without_it(tmp_path: Path) -> None:
+    """A run whose config.yaml and checkpoint predate the new keys goes on as it started (no validation, no EMA
+    actor), and config.yaml gets the keys, so that later resumes agree with the new checkpoints."""
+    run = tmp_path / "old"
+    flags = COMMON[: COMMON.index("--validate-every")]  # SMALL: validate_every 0
+    assert train.main([*flags, "--scenario", str(TINY), "--episodes", "1", "--run-dir", str(run)]) == 0
+    new_keys = set(ABSENT_BEFORE_VALIDATION)
+    config = yaml.safe_load((run / "config.yaml").read_text())
+    (run / "config.yaml").write_text(yaml.safe_dump({k: v for k, v in config.items() if k not in new_keys},
+                                                    sort_keys=False))
+
+    def as_before(state: dict) -> None:
+        state.pop("validation")
+        for key in new_keys:
+            state["config"].pop(key)
+
+    edit_checkpoint(run, as_before)
+    for episodes in ("2", "3"):
+        assert train.main(["--resume", str(run), "--episodes", episodes, "--no-progress"]) == 0
+    config = yaml.safe_load((run / "config.yaml").read_text())
+    assert {k: config[k] for k in new_keys} == ABSENT_BEFORE_VALIDATION
+    assert len(RunDir(run).read_csv()) == 3 and not (run / "validation.csv").exists()

@@ -34,6 +34,7 @@ from redcrl_jsbsim.agent.checkpoint import BEST_FILE, load_checkpoint, write_che
 from redcrl_jsbsim.atomic import write_atomically
 from redcrl_jsbsim.env.termination import REASONS
 from redcrl_jsbsim.errors import ConfigError
+from redcrl_jsbsim.policy import export_policy, read_card
 from redcrl_jsbsim.runner.evaluation import summarize
 from redcrl_jsbsim.runner.metrics import wilson_interval
 from redcrl_jsbsim.runner.run_dir import CsvLog, RunDir
@@ -211,13 +212,9 @@ class Validation:
         self._export()
 
     def _export(self) -> None:
-        from redcrl_jsbsim.policy import export_policy
-
         export_policy(self.best_file, self.policy_file)
 
     def _policy_card(self) -> dict[str, Any] | None:
-        from redcrl_jsbsim.policy import read_card
-
         try:
             return read_card(self.policy_file).get("validation") if self.policy_file.is_file() else None
         except ConfigError:
