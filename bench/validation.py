@@ -70,9 +70,10 @@ def main() -> None:
           f"thread; validations of "
           f"{cfg.validation_episodes} {args.scenario} episodes {validator.description}")
     totals = {"off": [0, 0.0], "on": [0, 0.0]}
+    cpu = {"off": 0.0, "on": 0.0}
     for _ in tqdm(range(args.blocks), desc="validation on/off", leave=False):
         for condition in ("off", "on"):
-            start = time.perf_counter()
+            start, start_cpu = time.perf_counter(), time.process_time()
             if condition == "on":  # what train() does when a validation is due: snapshot, hand it over
                 validator.start(validation_job(cfg, trainer.scenario, copy.deepcopy(trainer.agent.state_dict())))
             n, _ = updates_for(trainer, args.block_s)
@@ -80,11 +81,16 @@ def main() -> None:
                 validator.result()  # as at episode k + validate_every: wait if it is not done
             totals[condition][0] += n
             totals[condition][1] += time.perf_counter() - start
+            cpu[condition] += time.process_time() - start_cpu
     rate = {k: n / s for k, (n, s) in totals.items()}
     ratio = rate["on"] / rate["off"]
     print(f"updates/s with a validation in flight: {rate['on']:.1f}, without: {rate['off']:.1f}; ratio {ratio:.3f} "
           f"({'meets' if ratio >= TARGET else 'MISSES'} the >= {TARGET} target; {args.blocks} alternating blocks "
           f"of {args.block_s:g} s each, {cfg.validation_episodes} validation episodes per block)")
+    per_cpu = {k: totals[k][0] / cpu[k] for k in cpu}
+    print(f"updates per CPU second of the learner's process (its validation thread included, the evaluation "
+          f"processes not): {per_cpu['on']:.1f} on, {per_cpu['off']:.1f} off; ratio {per_cpu['on'] / per_cpu['off']:.3f} "
+          "(what validation costs the learner where a core is spare)")
     validator.close()
     trainer.close()
     print(f"load average at the end: {os.getloadavg()[0]:.1f} on {usable_cores()} cores (others' processes take "
