@@ -12,6 +12,7 @@ from gymnasium import spaces
 from gymnasium.error import ClosedEnvironmentError
 
 from redcrl_jsbsim.env.observation import ObservationScale
+from redcrl_jsbsim.env.operator import OperatorEdits
 from redcrl_jsbsim.env.options import action_value, check_reset_options
 from redcrl_jsbsim.env.reward import EventInputs, PotentialScale, RewardModel, closeness, potential
 from redcrl_jsbsim.env.sensing import FRONT, LEFT, RIGHT, Sensor, SensorReading, relative_bearing
@@ -28,7 +29,7 @@ DEFAULT_SCENARIO = "lrgde_default"
 _DIVERGED, _OUT_OF_ENVELOPE = FlightStatus.DIVERGED, FlightStatus.OUT_OF_ENVELOPE
 
 
-class LRGDEEnv(gym.Env[np.ndarray, np.ndarray]):
+class LRGDEEnv(OperatorEdits, gym.Env[np.ndarray, np.ndarray]):
     """Long-range guidance in a dynamic environment (spec section 1) on JSBSim.
 
     ## Description
@@ -101,6 +102,8 @@ class LRGDEEnv(gym.Env[np.ndarray, np.ndarray]):
         self._configure(scenario, aircraft)
         self._world: World | None = None
         self._state: OwnshipState | None = None
+        self._pending: list[Any] = []
+        self.edits: list[tuple[int, Any]] = []
 
     # -- configuration -------------------------------------------------------------------------
 
@@ -178,13 +181,12 @@ class LRGDEEnv(gym.Env[np.ndarray, np.ndarray]):
         self._state = state = self._core.reset(  # type: ignore[union-attr]
             InitialConditions(lat, lon, uav.alt_m, uav.tas_mps, math.degrees(uav.heading_rad)), air
         )
-        self._world = world = layout.world
+        world = layout.world
         if self._errors is not None:
             self._errors.reset(self._sensor_rng, world.target.e, world.target.n)  # type: ignore[arg-type]
-        self._threat_bounds = [self.potential_scale.threat_bounds(t.cutoff_radius_m, t.influence_radius_m)
-                               for t in world.threats]
-        self._snapshots = SnapshotBuilder(self._frame, world)
+        self._set_world(world)
         self._steps = 0
+        self._pending, self.edits = [], []
         self._nz_cmd = 0.0
         obs, phi, events, _, info = self._measure(state)
         self._reward.reset(phi, events)
@@ -200,6 +202,8 @@ class LRGDEEnv(gym.Env[np.ndarray, np.ndarray]):
             raise RuntimeError("LRGDEEnv.step() before reset()")
         a = -1.0 if a < -1.0 else (1.0 if a > 1.0 else a)
         self._nz_cmd = a * self.nz_max_g
+        if self._pending:
+            self._apply_edits()
         self._state = state = self._core.step(self._nz_cmd)  # type: ignore[union-attr]
         world = self._world
         world.advance(self._dt)  # type: ignore[union-attr]

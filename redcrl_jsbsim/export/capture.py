@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from redcrl_jsbsim.env.operator import edit_to_json
 from redcrl_jsbsim.env.sensor_errors import Sensed
 from redcrl_jsbsim.env.snapshot import EntitySnapshot, ThreatSnapshot, WorldSnapshot
 from redcrl_jsbsim.export.events import EpisodeEvent, EventTracker
@@ -50,14 +51,19 @@ def threat_row(s: WorldSnapshot) -> tuple[float, ...]:
 
 
 def tables_from_rows(head: np.ndarray, threats: np.ndarray, n_threats: int) -> dict[str, np.ndarray]:
-    """Split flat rows into the uav/target/threats/threat_radii/sectors tables (copies, contiguous)."""
+    """Split flat rows into the uav/target/threats/threat_radii/sectors tables (copies, contiguous); a threat
+    slot that is empty (NaN) on the first row takes its radii from its first row that holds it."""
     n = head.shape[0]
     per_threat = threats.reshape(n, n_threats, _THREAT_WIDTH)
+    radii = per_threat[0, :, len(THREAT_FIELDS):]
+    if n_threats and np.isnan(radii).any():  # only after operator edits
+        first = np.argmax(~np.isnan(per_threat[:, :, -1]), axis=0)
+        radii = per_threat[first, np.arange(n_threats), len(THREAT_FIELDS):]
     return {
         "uav": head[:, :_U].copy(),
         "target": head[:, _U:_U + _T].copy(),
         "threats": np.ascontiguousarray(per_threat[:, :, :len(THREAT_FIELDS)]),
-        "threat_radii": np.ascontiguousarray(per_threat[0, :, len(THREAT_FIELDS):]),
+        "threat_radii": np.ascontiguousarray(radii),
         "sectors": head[:, _U + _T:_U + _T + 3].astype(np.int16),
         "air": head[:, _U + _T + 3:].copy(),
     }
@@ -143,6 +149,9 @@ class EpisodeCapture:
         self._actions.append(action.tolist())  # exact for every float dtype; the dtype is kept beside
         self._action_dtype = action.dtype
         self._rewards.append(float(reward))
+        edits = env.unwrapped.edits
+        if len(edits) != len(self._header.edits):  # type: ignore[union-attr]
+            self._header.edits = [{"step": step, **edit_to_json(e)} for step, e in edits]  # type: ignore[union-attr]
         events = self._tracker.step(snapshot.step, snapshot.t_s, info)
         if events:
             self._events.extend(events)
@@ -159,10 +168,23 @@ class EpisodeCapture:
         self._head[n] = head_row(snapshot, distance_m)
         changed = snapshot.threats is not self._last_threats
         if changed:
-            self._threats[n] = threat_row(snapshot)
+            row = threat_row(snapshot)
+            if len(row) != self._threats.shape[1]:  # the operator changed the threats
+                row = self._fit_threat_row(row)
+            self._threats[n] = row
             self._last_threats = snapshot.threats
         self._written[n] = changed
         self._n = n + 1
+
+    def _fit_threat_row(self, row: tuple[float, ...]) -> tuple[float, ...]:
+        """Widen the threat buffer to ``row`` (new slots NaN so far) or pad ``row`` with NaN to the buffer."""
+        width = self._threats.shape[1]
+        if len(row) > width:
+            wider = np.full((self._threats.shape[0], len(row)), np.nan)
+            wider[:, :width] = self._threats
+            self._threats, width = wider, len(row)
+            self._n_threats = width // _THREAT_WIDTH
+        return row + (np.nan,) * (width - len(row))
 
     def recording(self) -> Recording:
         if self._header is None:

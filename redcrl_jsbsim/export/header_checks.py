@@ -7,6 +7,7 @@ import math
 from pathlib import Path
 from typing import Any
 
+from redcrl_jsbsim.env.operator import edit_from_json
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.export.events import EpisodeEvent
 
@@ -46,3 +47,18 @@ def check_header_types(path: Path, header: dict[str, Any]) -> None:
     scenario = header["scenario"]
     if set(scenario) != set(_SCENARIO_TYPES) or any(not isinstance(scenario[k], t) for k, t in _SCENARIO_TYPES.items()):
         raise ConfigError(path, "header.scenario", f"the keys {sorted(_SCENARIO_TYPES)} (path, hash, text, resolved)")
+
+
+def check_edits(path: Path, raw: Any) -> None:
+    """Every stored operator edit parses and has a decision index >= 0."""
+    if not isinstance(raw, list):
+        raise ConfigError(path, "header.edits", f"a list of edits, got {type(raw).__name__}")
+    for i, item in enumerate(raw):
+        try:
+            step = item["step"]
+            if type(step) is not int or step < 0:
+                raise ValueError
+            edit_from_json(item)
+        except (KeyError, TypeError, ValueError):
+            raise ConfigError(path, f"header.edits[{i}]", "an edit with step and kind (move_target: e_m, n_m; "
+                                                         f"set_threats: threats), got {str(item)[:80]}") from None

@@ -11,15 +11,20 @@ of ``.npy`` arrays, deflate-compressed except ``uav``), readable without this pa
   episode can be re-simulated after the files changed or on another machine),
   aircraft, reference latitude/longitude of the local ENU frame, decision
   period, R_det and curriculum stage, outcome, software versions, the
-  ``events`` list (:class:`~redcrl_jsbsim.export.events.EpisodeEvent`) and
-  ``columns``: the column names of the tables below.
+  ``events`` list (:class:`~redcrl_jsbsim.export.events.EpisodeEvent`),
+  ``columns``: the column names of the tables below, and, only when an
+  operator edited the episode, ``edits``: ``[{"step": i, "kind": ...}, ...]``
+  (:mod:`redcrl_jsbsim.env.operator`, applied before action i), which
+  re-simulation hands in again at the same decisions.
 - ``uav`` (N, len(UAV_FIELDS)), ``target`` (N, len(TARGET_FIELDS)) and
   ``threats`` (N, K, len(THREAT_FIELDS)), float64: one row per decision step;
   row 0 is the state after reset, row i the state after the i-th action.
   Angles in radians, lengths in metres, yaw and headings = true heading
   (0 = north, clockwise), n_z in g with positive = right, ``t_s`` = decisions
   x decision period, east/north in the scenario's local ENU frame.
-- ``threat_radii`` (K, 2): influence and cutoff radius of each threat.
+- ``threat_radii`` (K, 2): influence and cutoff radius of each threat. After
+  operator edits K is the most threats the episode had; a threat slot that is
+  empty on a row holds NaN there, and its radii are those of its first row.
 - ``sectors`` (N, 3) int16: threat index in the (left, front, right) sector, -1 empty.
 - ``air`` (N, len(AIR_FIELDS)): the wind at the UAV and what the agent sensed
   (see :mod:`redcrl_jsbsim.export.columns`). New in version 2; a version-1 file
@@ -51,13 +56,14 @@ from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.export.columns import (AIR_FIELDS, COLUMNS, COLUMNS_V1, RADII_FIELDS, TARGET_FIELDS,
                                           THREAT_FIELDS, UAV_FIELDS, Frame, frame_at)
 from redcrl_jsbsim.export.events import EpisodeEvent
-from redcrl_jsbsim.export.header_checks import check_header_types, parse_events
+from redcrl_jsbsim.export.header_checks import check_edits, check_header_types, parse_events
 
 FORMAT_NAME = "redcrl-episode"
 FORMAT_VERSION = 2
 READABLE_VERSIONS = (1, 2)  #: version 1 had no ``air`` table (always still air, perfect sensors)
 
 _STORED_TABLES = frozenset({"uav"})
+OPTIONAL_KEYS = frozenset({"edits"})
 _COLUMN_INDEX: dict[str, tuple[str, int]] = {
     name: (table, i) for table, names in COLUMNS.items() for i, name in enumerate(names)
 }
@@ -99,11 +105,15 @@ class EpisodeHeader:
     reason: str | None = None
     threat_index: int = -1
     software: dict[str, str] = field(default_factory=dict)
+    edits: list[dict[str, Any]] = field(default_factory=list)
+    """Operator edits, ``{"step": i, **edit_to_json(edit)}`` (written only when there are any)."""
 
     def to_json(self) -> dict[str, Any]:
         """A shallow view for json.dumps (dataclasses.asdict would deep-copy the resolved scenario)."""
         data = {f.name: getattr(self, f.name) for f in fields(self)}
         data["scenario"] = vars(self.scenario)
+        if not self.edits:  # an unedited episode's file stays what it was before edits existed
+            del data["edits"]
         return data
 
     @classmethod
@@ -210,13 +220,14 @@ def _parse_header(path: Path, raw: np.ndarray | None) -> tuple[dict[str, Any], i
         raise ConfigError(path, "header.version", f"one of {READABLE_VERSIONS}, got {version!r}")
     del header["format"], header["version"]
     expected = {f.name for f in EpisodeHeader.__dataclass_fields__.values()} | {"events", "n_steps", "columns"}
-    missing = expected - header.keys()
+    missing = expected - header.keys() - OPTIONAL_KEYS
     if missing:
         raise ConfigError(path, "header", f"the keys {sorted(missing)} (missing)")
     unknown = header.keys() - expected
     if unknown:
         raise ConfigError(path, "header", f"only the version-{version} keys; unknown {sorted(unknown)}")
     check_header_types(path, header)
+    check_edits(path, header.setdefault("edits", []))
     return header, version
 
 

@@ -1,7 +1,7 @@
 """Re-simulate a recorded episode through the real env and measure how far it strays from the file.
 
-The env is deterministic (same seed, same actions, same trajectory bit for
-bit), so the expected deviation is exactly zero; anything else means the
+The env is deterministic (same seed, same actions and operator edits at the
+same decisions, same trajectory bit for bit), so the expected deviation is exactly zero; anything else means the
 recording, the scenario resolution or the simulation changed.
 """
 
@@ -14,6 +14,7 @@ import numpy as np
 
 from redcrl_jsbsim import ENV_ID
 from redcrl_jsbsim.env.make import env_for
+from redcrl_jsbsim.env.operator import edit_from_json
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.export.capture import EpisodeCapture
 from redcrl_jsbsim.export.recording import RADII_FIELDS, Recording
@@ -60,7 +61,12 @@ def resimulate(recording: Recording, source: str = "episode") -> Recording:
         options = {key: value for key, value in h.options.items() if key not in ("scenario", "aircraft")}
         _, info = env.reset(seed=h.seed, options=options)
         capture.begin(env, info, h.seed, h.episode_index, h.options, ENV_ID, h.stage)
-        for action in recording["actions"]:
+        edits: dict[int, list] = {}
+        for item in h.edits:
+            edits.setdefault(item["step"], []).append(edit_from_json(item))
+        for i, action in enumerate(recording["actions"]):
+            for edit in edits.get(i, ()):
+                env.unwrapped.edit(edit)
             _, reward, terminated, truncated, info = env.step(action)
             capture.add(env, action, reward, info)
             if terminated or truncated:
