@@ -14,12 +14,19 @@ What a ground station gets (system id 1, component MAV_COMP_ID_AUTOPILOT1):
   map draws them;
 - episode events (sector changes, outcome) as STATUSTEXT.
 
-It answers just enough for a ground station to finish connecting:
-PARAM_REQUEST_LIST / PARAM_REQUEST_READ / PARAM_SET with PARAM_VALUE (a few
-read-only parameters), MISSION_REQUEST_LIST with MISSION_COUNT 0, and
-COMMAND_LONG / COMMAND_INT with COMMAND_ACK (AUTOPILOT_VERSION on request,
-UNSUPPORTED otherwise). Positions are exact to the wire format: degE7
-integers rounded to nearest, so within 0.5e-7 degrees of the simulation.
+- MISSION_CURRENT once per simulated second and after every accepted change.
+
+It answers PARAM_REQUEST_LIST / PARAM_REQUEST_READ / PARAM_SET with
+PARAM_VALUE (a few read-only parameters), the mission protocol for the target
+and the threats (:mod:`~redcrl_jsbsim.export.mavlink_mission`), and
+COMMAND_LONG / COMMAND_INT / SET_MODE with COMMAND_ACK
+(:mod:`~redcrl_jsbsim.export.mavlink_commands`). Changes go to an
+:class:`~redcrl_jsbsim.export.operator_link.EnvOperator` (none: a replay,
+every change refused); who may make them is
+:mod:`~redcrl_jsbsim.export.mavlink_security`'s business. Incoming messages
+are dispatched through one table by message name. Positions are exact to the
+wire format: degE7 integers rounded to nearest, so within 0.5e-7 degrees of
+the simulation.
 """
 
 from __future__ import annotations
@@ -29,14 +36,21 @@ import os
 import time
 from collections.abc import Mapping, Sequence
 
+from redcrl_jsbsim.env.operator import EditRefused
 from redcrl_jsbsim.export.events import EpisodeEvent
+from redcrl_jsbsim.export.mavlink_security import LinkSecurity
 from redcrl_jsbsim.export.mavlink_transport import Endpoint, Transport, open_transport, parse_endpoint
 from redcrl_jsbsim.export.columns import Frame
+from redcrl_jsbsim.export.operator_link import MODES, EnvOperator, MissionView
 
 # The one place that selects MAVLink 2 for pymavlink (mavutil reads it at import);
 # the dialect imported below is MAVLink 2 either way.
 os.environ["MAVLINK20"] = "1"
 from pymavlink.dialects.v20 import common as mavlink2  # noqa: E402
+
+from redcrl_jsbsim.export.mavlink_commands import answer_command, answer_set_mode, command_table  # noqa: E402
+from redcrl_jsbsim.export.mavlink_mission import MissionProtocol  # noqa: E402
+from redcrl_jsbsim.export.mavlink_params import ParamTable, episode_params  # noqa: E402,F401  (re-exported)
 
 TARGET_ICAO = 0x200
 THREAT_ICAO0 = 0x300
@@ -75,15 +89,27 @@ def _int(value: float, low: int, high: int, default: int = 0) -> int:
 class MavlinkLink:
     """One simulated vehicle on one endpoint; feed it frames, call :meth:`service` while idle."""
 
-    def __init__(self, endpoint: str | Endpoint, system_id: int = 1) -> None:
-        """Open the endpoint's socket now (a busy udpin/tcpin port is a ConfigError before anything runs)."""
+    dialect = mavlink2
+    deg_e7 = staticmethod(deg_e7)
+
+    def __init__(self, endpoint: str | Endpoint, system_id: int = 1, security: LinkSecurity | None = None,
+                 operator: EnvOperator | None = None) -> None:
+        """Open the endpoint's socket now (a busy udpin/tcpin port is a ConfigError before anything runs);
+        ``security``: who may command (default: anyone who reaches the port, no signing); ``operator``: what
+        the commands act on (None: downloads are empty and every change is refused)."""
         self.endpoint = endpoint if isinstance(endpoint, Endpoint) else parse_endpoint(endpoint)
-        self._transport: Transport = open_transport(self.endpoint)
+        self.security = security or LinkSecurity()
+        self.operator = operator
+        self._transport: Transport = open_transport(self.endpoint, self.security.gcs_host)
         self._mav = mavlink2.MAVLink(self._transport, srcSystem=system_id,
                                      srcComponent=mavlink2.MAV_COMP_ID_AUTOPILOT1)
         self._mav.robust_parsing = True
+        self.security.setup(self._mav)
+        self.mission = MissionProtocol(self)
+        self.commands = command_table(mavlink2)
+        self.bad_data = 0
         self._system_id = system_id
-        self._params: dict[str, float] = {"SYSID_THISMAV": float(system_id)}
+        self.params = ParamTable(self._mav, system_id)
         self._boot_offset_s = 0.0
         self._episode_t0: float | None = None
         self._boot_s = 0.0
@@ -96,12 +122,22 @@ class MavlinkLink:
         """Bytes the link could not deliver (nobody listening, full buffers)."""
         return self._transport.dropped_bytes
 
+    @property
+    def ignored(self) -> int:
+        """What was not taken: packets from other addresses, unsigned or wrongly signed changes."""
+        return self._transport.foreign_packets + self.security.ignored
+
+    @property
+    def mav(self):
+        """The pymavlink MAVLink object (the handler modules send through it)."""
+        return self._mav
+
     def local_address(self) -> tuple[str, int]:
         return self._transport.local_address()
 
     def set_params(self, params: Mapping[str, float]) -> None:
         """Publish read-only parameters (names of at most 16 characters) for PARAM_REQUEST_LIST."""
-        self._params.update({name[:16]: float(value) for name, value in params.items()})
+        self.params.update(params)
 
     def begin_episode(self) -> None:
         """Keep time_boot_ms increasing across episodes (ground stations drop samples that go back in
@@ -129,6 +165,7 @@ class MavlinkLink:
         if data:
             for message in self._mav.parse_buffer(data) or ():
                 self._answer(message)
+        self.mission.service()
         if time.monotonic() - self._last_slow_wall_s >= SLOW_PERIOD_S:
             self._send_heartbeat()
 
@@ -141,8 +178,9 @@ class MavlinkLink:
 
     def _send_heartbeat(self) -> None:
         self._last_slow_wall_s = time.monotonic()
+        mode = self.operator.mode if self.operator is not None else 0
         self._mav.send(self._mav.heartbeat_encode(
-            mavlink2.MAV_TYPE_FIXED_WING, mavlink2.MAV_AUTOPILOT_GENERIC, _BASE_MODE, 0,
+            mavlink2.MAV_TYPE_FIXED_WING, mavlink2.MAV_AUTOPILOT_GENERIC, _BASE_MODE, mode,
             mavlink2.MAV_STATE_ACTIVE))
         self._mav.send(self._mav.sys_status_encode(
             _SENSORS, _SENSORS, _SENSORS, 0, 65535, -1, -1, 0, 0, 0, 0, 0, 0))
@@ -151,6 +189,7 @@ class MavlinkLink:
         self._last_slow_boot_s = self._boot_s
         self._send_heartbeat()
         self._send_traffic(frame)
+        self.send_mission_current()
 
     def _send_fast(self, f: Frame) -> None:
         mav = self._mav
@@ -192,6 +231,8 @@ class MavlinkLink:
                              f.threat_lat_deg[k], f.threat_lon_deg[k], f.threat_alt_m[k],
                              f.threat_heading_rad[k], f.threat_speed_mps[k]))
         for icao, callsign, emitter, lat, lon, alt, heading, speed in entities:
+            if not math.isfinite(lat):  # a threat slot the operator emptied
+                continue
             self._mav.send(self._mav.adsb_vehicle_encode(
                 icao, deg_e7(lat), deg_e7(lon), mavlink2.ADSB_ALTITUDE_TYPE_GEOMETRIC,
                 _int(alt * 1000.0, -(2**31), 2**31 - 1), _int(math.degrees(heading) % 360.0 * 100, 0, 35999),
@@ -201,60 +242,64 @@ class MavlinkLink:
         severity = _SEVERITY.get(event.kind, mavlink2.MAV_SEVERITY_INFO)
         self._mav.send(self._mav.statustext_encode(severity, event.text.encode("ascii", "replace")[:50]))
 
+    # -- for the handler modules -----------------------------------------------------------------
+    def say(self, text: str, warning: bool = False) -> None:
+        """A STATUSTEXT to the ground station (50 characters)."""
+        severity = mavlink2.MAV_SEVERITY_WARNING if warning else mavlink2.MAV_SEVERITY_INFO
+        self._mav.send(self._mav.statustext_encode(severity, text.encode("ascii", "replace")[:50]))
+
+    def operator_view(self) -> MissionView | None:
+        return self.operator.view() if self.operator is not None else None
+
+    def operator_or_refuse(self) -> EnvOperator:
+        if self.operator is None:
+            raise EditRefused("read-only link (replay)")
+        return self.operator
+
+    def mode_name(self) -> str:
+        return MODES[self.operator.mode if self.operator is not None else 0]
+
+    def send_mission_current(self) -> None:
+        """MISSION_CURRENT: item 0 (the target) of a one-item mission; sent again after every change."""
+        view = self.operator_view()
+        self._mav.send(self._mav.mission_current_encode(0, int(view is not None)))
+
+    def send_autopilot_version(self) -> None:
+        caps = (mavlink2.MAV_PROTOCOL_CAPABILITY_MAVLINK2 | mavlink2.MAV_PROTOCOL_CAPABILITY_PARAM_FLOAT
+                | mavlink2.MAV_PROTOCOL_CAPABILITY_MISSION_INT | mavlink2.MAV_PROTOCOL_CAPABILITY_COMMAND_INT
+                | mavlink2.MAV_PROTOCOL_CAPABILITY_MISSION_FENCE)
+        self._mav.send(self._mav.autopilot_version_encode(caps, 0, 0, 0, 0, [0] * 8, [0] * 8, [0] * 8, 0, 0, 0))
+
     # -- incoming -----------------------------------------------------------------------------
-    def _addressed_to_us(self, message) -> bool:
-        target = getattr(message, "target_system", 0)
-        return target in (0, self._system_id)
-
     def _answer(self, message) -> None:
-        kind = message.get_type()
-        if not self._addressed_to_us(message):
+        if message.get_type() == "BAD_DATA":
+            self.bad_data += 1
             return
-        mav = self._mav
-        if kind == "PARAM_REQUEST_LIST":
-            for index in range(len(self._params)):
-                self._send_param(index)
-        elif kind == "PARAM_REQUEST_READ":
-            names = list(self._params)
-            index = message.param_index if message.param_index >= 0 else _index_of(names, message.param_id)
-            if 0 <= index < len(names):
-                self._send_param(index)
-        elif kind == "PARAM_SET":
-            index = _index_of(list(self._params), message.param_id)
-            if index >= 0:
-                self._send_param(index)  # read-only: report the unchanged value
-        elif kind == "MISSION_REQUEST_LIST":
-            mav.send(mav.mission_count_encode(message.get_srcSystem(), message.get_srcComponent(), 0,
-                                              message.mission_type))
-        elif kind in ("COMMAND_LONG", "COMMAND_INT"):
-            self._answer_command(message)
-
-    def _answer_command(self, message) -> None:
-        mav = self._mav
-        wants_version = message.command == mavlink2.MAV_CMD_REQUEST_AUTOPILOT_CAPABILITIES or (
-            message.command == mavlink2.MAV_CMD_REQUEST_MESSAGE
-            and message.param1 == mavlink2.MAVLINK_MSG_ID_AUTOPILOT_VERSION)  # float compare: NaN = unset
-        result = mavlink2.MAV_RESULT_ACCEPTED if wants_version else mavlink2.MAV_RESULT_UNSUPPORTED
-        mav.send(mav.command_ack_encode(message.command, result, 0, 0,
-                                        message.get_srcSystem(), message.get_srcComponent()))
-        if wants_version:
-            capabilities = (mavlink2.MAV_PROTOCOL_CAPABILITY_MAVLINK2 | mavlink2.MAV_PROTOCOL_CAPABILITY_PARAM_FLOAT)
-            mav.send(mav.autopilot_version_encode(capabilities, 0, 0, 0, 0, [0] * 8, [0] * 8, [0] * 8, 0, 0, 0))
-
-    def _send_param(self, index: int) -> None:
-        name = list(self._params)[index]
-        self._mav.send(self._mav.param_value_encode(name.encode("ascii"), self._params[name],
-                                                    mavlink2.MAV_PARAM_TYPE_REAL32, len(self._params), index))
+        handler = _HANDLERS.get(message.get_type())
+        if handler is None or getattr(message, "target_system", 0) not in (0, self._system_id):
+            return
+        run, changes = handler
+        if self.security.allows(message, changes):
+            run(self, message)
 
 
-def _index_of(names: list[str], param_id: str) -> int:
-    return names.index(param_id) if param_id in names else -1
+_HANDLERS: dict[str, tuple] = {
+    # message name: (handler(link, message), whether it changes something: then signing applies)
+    "PARAM_REQUEST_LIST": (lambda link, m: link.params.send_all(), False),
+    "PARAM_REQUEST_READ": (lambda link, m: link.params.on_read(m), False),
+    "PARAM_SET": (lambda link, m: link.params.on_set(m), False),  # read-only: the unchanged value
+    "MISSION_REQUEST_LIST": (lambda link, m: link.mission.on_request_list(m), False),
+    "MISSION_REQUEST_INT": (lambda link, m: link.mission.on_request_item(m), False),
+    "MISSION_REQUEST": (lambda link, m: link.mission.on_request_item(m), False),
+    "MISSION_ACK": (lambda link, m: link.mission.on_ack(m), False),
+    "MISSION_COUNT": (lambda link, m: link.mission.on_count(m), True),
+    "MISSION_ITEM_INT": (lambda link, m: link.mission.on_item(m), True),
+    "MISSION_CLEAR_ALL": (lambda link, m: link.mission.on_clear_all(m), True),
+    "COMMAND_LONG": (lambda link, m: answer_command(link, m, False), False),  # signing: per command
+    "COMMAND_INT": (lambda link, m: answer_command(link, m, True), False),
+    "SET_MODE": (answer_set_mode, False),
+}
 
 
 def _wrap_pi(angle_rad: float) -> float:
     return (angle_rad + math.pi) % (2.0 * math.pi) - math.pi
-
-
-def episode_params(r_det_m: float, n_threats: int, decision_period_s: float) -> dict[str, float]:
-    """The read-only parameters a ground station lists: what this episode is, in 16-character names."""
-    return {"RCRL_RDET_M": r_det_m, "RCRL_N_THREATS": float(n_threats), "RCRL_DT_S": decision_period_s}

@@ -12,6 +12,12 @@ cannot turn into a DNS query or a hang. Every send is non-blocking: a full
 buffer, nobody listening (ICMP port unreachable, seen as
 ConnectionRefusedError on a connected UDP socket) or a vanished TCP client
 drops the bytes and counts them, it never raises into the caller.
+
+``open_transport(endpoint, allowed_host)``: with an ``allowed_host`` a
+``udpin`` socket drops datagrams from any other address and a ``tcpin``
+server closes connections from one (counted in ``foreign_packets``), so a
+stranger never reaches the parser nor becomes the peer telemetry goes to.
+A ``udpout`` socket is connected: the kernel only delivers its destination's replies.
 """
 
 from __future__ import annotations
@@ -67,6 +73,7 @@ class Transport(Protocol):
     """A byte pipe to a ground station; ``write`` is what pymavlink's encoder calls."""
 
     dropped_bytes: int
+    foreign_packets: int
 
     def write(self, data: bytes) -> None: ...
 
@@ -86,19 +93,18 @@ def _bind(sock: socket.socket, endpoint: Endpoint) -> None:
         raise ConfigError("--mavlink", None, f"a free local address to listen on; {endpoint} failed: {exc}") from None
 
 
-def open_transport(endpoint: Endpoint) -> Transport:
-    if endpoint.kind == "udpout":
-        return UdpOut(endpoint)
-    if endpoint.kind == "udpin":
-        return UdpIn(endpoint)
-    return TcpIn(endpoint)
+def open_transport(endpoint: Endpoint, allowed_host: str | None = None) -> Transport:
+    """The socket of ``endpoint``; ``allowed_host``: the only address packets are taken from (None: any)."""
+    return _TRANSPORTS[endpoint.kind](endpoint, allowed_host)
 
 
 class _Udp:
-    def __init__(self) -> None:
+    def __init__(self, allowed_host: str | None) -> None:
         self._sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self._sock.setblocking(False)
         self.dropped_bytes = 0
+        self.foreign_packets = 0
+        self._allowed = allowed_host
 
     def local_address(self) -> tuple[str, int]:
         return self._sock.getsockname()
@@ -108,7 +114,7 @@ class _Udp:
 
     def _drain(self) -> tuple[bytes, tuple[str, int] | None]:
         chunks: list[bytes] = []
-        sender = None
+        peer = None
         while True:
             try:
                 data, sender = self._sock.recvfrom(_RECV_BYTES)
@@ -116,15 +122,19 @@ class _Udp:
                 break
             except OSError:  # a queued ICMP error (nobody listening): nothing to read
                 continue
+            if self._allowed is not None and sender[0] != self._allowed:
+                self.foreign_packets += 1
+                continue
             chunks.append(data)
-        return b"".join(chunks), sender
+            peer = sender
+        return b"".join(chunks), peer
 
 
 class UdpOut(_Udp):
     """Connected UDP socket: fixed destination, replies accepted only from it."""
 
-    def __init__(self, endpoint: Endpoint) -> None:
-        super().__init__()
+    def __init__(self, endpoint: Endpoint, allowed_host: str | None = None) -> None:
+        super().__init__(None)
         self._sock.connect((endpoint.host, endpoint.port))
 
     def write(self, data: bytes) -> None:
@@ -140,8 +150,8 @@ class UdpOut(_Udp):
 class UdpIn(_Udp):
     """Bound UDP socket; sends go to the last peer that sent us something."""
 
-    def __init__(self, endpoint: Endpoint) -> None:
-        super().__init__()
+    def __init__(self, endpoint: Endpoint, allowed_host: str | None = None) -> None:
+        super().__init__(allowed_host)
         _bind(self._sock, endpoint)
         self._peer: tuple[str, int] | None = None
 
@@ -169,7 +179,9 @@ class TcpIn:
     cut-off MAVLink frame.
     """
 
-    def __init__(self, endpoint: Endpoint) -> None:
+    def __init__(self, endpoint: Endpoint, allowed_host: str | None = None) -> None:
+        self._allowed = allowed_host
+        self.foreign_packets = 0
         self._server = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
         self._server.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         _bind(self._server, endpoint)
@@ -214,10 +226,12 @@ class TcpIn:
 
     def _accept(self) -> None:
         try:
-            client, _ = self._server.accept()
-        except (BlockingIOError, InterruptedError):
+            client, address = self._server.accept()
+        except OSError:  # BlockingIOError: nobody waiting
             return
-        except OSError:
+        if self._allowed is not None and address[0] != self._allowed:
+            self.foreign_packets += 1
+            client.close()
             return
         self._drop_client()
         client.setblocking(False)
@@ -241,3 +255,6 @@ class TcpIn:
         self._client = None
         self.dropped_bytes += len(self._pending)
         self._pending.clear()
+
+
+_TRANSPORTS: dict[str, type] = {"udpout": UdpOut, "udpin": UdpIn, "tcpin": TcpIn}
