@@ -63,72 +63,130 @@ def acmi_lines(recording: Recording) -> Iterator[str]:
     """The file's lines, without line ends (a newline inside escaped text is part of its line)."""
     h = recording.header
     a = recording.columns()
-    yield "FileType=text/acmi/tacview"
-    yield "FileVersion=2.2"
+    writer = AcmiWriter(h.ref_lat_deg, h.ref_lon_deg, h.aircraft)
     outcome = h.reason or "no outcome"
-    scenario_name = Path(h.scenario.path).stem
-    globals_ = {
-        "ReferenceTime": reference_time(h.ref_lon_deg),
-        "ReferenceLongitude": f"{h.ref_lon_deg:.7f}",
-        "ReferenceLatitude": f"{h.ref_lat_deg:.7f}",
-        "Title": f"REDCRL episode {h.episode_index}: {scenario_name}, seed {h.seed}, {outcome}",
-        "DataSource": describe_software(h.software),
-        "DataRecorder": "redcrl_jsbsim.export.acmi",
-        "Category": "Reinforcement-learning guidance episode",
-        "Briefing": (f"Aircraft {h.aircraft}, {recording.n_threats} threats, R_det {h.r_det_m:.0f} m\n"
-                     f"Scenario {h.scenario.path} (sha256 {h.scenario.sha256[:12]})"),
-    }
-    for key, value in globals_.items():
-        yield f"0,{key}={escape_text(value)}"
-
-    wind_speed = np.hypot(a["wind_north_mps"], a["wind_east_mps"])
-    wind_from = (np.degrees(np.arctan2(-a["wind_east_mps"], -a["wind_north_mps"])) % 360.0).round(1) % 360.0
-    ground_speed = np.hypot(a["v_north_mps"], a["v_east_mps"])
-    target_yaw = np.degrees(a["target_heading_rad"]) % 360.0
-    threat_yaw = np.degrees(a["threat_heading_rad"]) % 360.0
-    last_written: dict[int, str] = {}
+    yield from writer.header_lines(
+        f"REDCRL episode {h.episode_index}: {Path(h.scenario.path).stem}, seed {h.seed}, {outcome}",
+        describe_software(h.software), "redcrl_jsbsim.export.acmi",
+        (f"Aircraft {h.aircraft}, {recording.n_threats} threats, R_det {h.r_det_m:.0f} m\n"
+         f"Scenario {h.scenario.path} (sha256 {h.scenario.sha256[:12]})"))
+    derived = derived_columns(a)
+    moving = [bool(np.nanmax(a["threat_east_m"][:, k]) > np.nanmin(a["threat_east_m"][:, k])
+                   or np.nanmax(a["threat_north_m"][:, k]) > np.nanmin(a["threat_north_m"][:, k]))
+              for k in range(recording.n_threats)]
+    radii = list(zip(a["threat_radius_m"].tolist(), a["threat_cutoff_m"].tolist()))
     events_by_step = _events_by_step(recording.events)
     for i in range(recording.n_steps):
-        yield f"#{a['t_s'][i]:.3f}"
-        uav_t = _transform(h, a["lon_deg"][i], a["lat_deg"][i], a["alt_m"][i],
-                           np.degrees(a["roll_rad"][i]), np.degrees(a["pitch_rad"][i]),
-                           np.degrees(a["yaw_rad"][i]) % 360.0)
-        dynamic = (f"TAS={a['tas_mps'][i]:.2f},AOA={np.degrees(a['alpha_rad'][i]):.2f},Throttle={a['throttle'][i]:.3f},"
-                   f"CommandedNz={a['nz_cmd_g'][i]:.4f},AchievedNz={a['nz_g'][i]:.4f},"
-                   f"GroundSpeed={ground_speed[i]:.2f},WindSpeed={wind_speed[i]:.2f},WindDirection={wind_from[i]:.1f}")
-        static = "" if i else (f",Type=Air+FixedWing,Name={escape_text(h.aircraft.upper())},CallSign=UAV,"
-                               "Color=Blue,Coalition=Allies")
-        yield f"{object_id(UAV_ID)},T={uav_t},{dynamic}{static}"
+        row = {name: column[i] for name, column in a.items() if name not in _PER_EPISODE}
+        yield from writer.frame_lines(row, {name: column[i] for name, column in derived.items()},
+                                      radii, moving, events_by_step.get(i, ()))
 
-        tgt_t = _transform(h, a["target_lon_deg"][i], a["target_lat_deg"][i], a["target_alt_m"][i],
-                           0.0, 0.0, target_yaw[i])
-        if last_written.get(TARGET_ID) != tgt_t:
-            last_written[TARGET_ID] = tgt_t
-            static = "" if i else ",Type=Ground+Vehicle,Name=Target,Color=Green,Coalition=Allies"
-            yield f"{object_id(TARGET_ID)},T={tgt_t}{static}"
 
-        for k in range(recording.n_threats):
-            thr_t = _transform(h, a["threat_lon_deg"][i, k], a["threat_lat_deg"][i, k], a["threat_alt_m"][i, k],
-                               0.0, 0.0, threat_yaw[i, k])
-            if last_written.get(threat_id(k)) == thr_t:
+_PER_EPISODE = frozenset({"threat_radius_m", "threat_cutoff_m"})
+
+
+def derived_columns(a) -> dict[str, np.ndarray]:
+    """Ground speed, wind speed / direction (from, degrees) and the yaws in degrees, of columns or one row."""
+    return {
+        "wind_speed": np.hypot(a["wind_north_mps"], a["wind_east_mps"]),
+        "wind_from": (np.degrees(np.arctan2(-a["wind_east_mps"], -a["wind_north_mps"])) % 360.0).round(1) % 360.0,
+        "ground_speed": np.hypot(a["v_north_mps"], a["v_east_mps"]),
+        "target_yaw": np.degrees(a["target_heading_rad"]) % 360.0,
+        "threat_yaw": np.degrees(a["threat_heading_rad"]) % 360.0,
+    }
+
+
+class AcmiWriter:
+    """ACMI 2.2 lines, one decision step at a time (the file export and the live Tacview stream share it).
+
+    Only what changed is written (an object's T when it moved); an object's
+    static properties go with its first line; a threat slot that empties (NaN
+    after an operator edit) is removed (``-id``) and comes back with its
+    properties. :meth:`state_lines` is everything a viewer that joins now needs.
+    """
+
+    def __init__(self, ref_lat_deg: float, ref_lon_deg: float, aircraft: str) -> None:
+        self.ref_lat_deg, self.ref_lon_deg, self.aircraft = ref_lat_deg, ref_lon_deg, aircraft
+        self._last: dict[int, str] = {}  # object id -> its last T
+        self._static: dict[int, str] = {}  # object id -> the static properties it was introduced with
+        self._dynamic = ""
+        self.time_s = 0.0
+
+    def header_lines(self, title: str, source: str, recorder: str, briefing: str) -> list[str]:
+        globals_ = {
+            "ReferenceTime": reference_time(self.ref_lon_deg),
+            "ReferenceLongitude": f"{self.ref_lon_deg:.7f}",
+            "ReferenceLatitude": f"{self.ref_lat_deg:.7f}",
+            "Title": title, "DataSource": source, "DataRecorder": recorder,
+            "Category": "Reinforcement-learning guidance episode", "Briefing": briefing,
+        }
+        return ["FileType=text/acmi/tacview", "FileVersion=2.2",
+                *(f"0,{key}={escape_text(value)}" for key, value in globals_.items())]
+
+    def state_lines(self) -> list[str]:
+        """A time frame with every object as it is now, its static properties included."""
+        lines = [f"#{self.time_s:.3f}"]
+        for obj, t in self._last.items():
+            dynamic = f",{self._dynamic}" if obj == UAV_ID else ""
+            lines.append(f"{object_id(obj)},T={t}{dynamic}{self._static[obj]}")
+        return lines
+
+    def remove_all(self) -> list[str]:
+        """Remove every object (a new episode follows on the same stream)."""
+        lines = [f"-{object_id(obj)}" for obj in self._last]
+        self._last.clear()
+        self._static.clear()
+        return lines
+
+    def frame_lines(self, row, derived, radii, moving, events=(), time_offset_s: float = 0.0) -> list[str]:
+        """The lines of one step: ``row`` one recording row by column name (threat columns per threat),
+        ``derived`` :func:`derived_columns` of it, ``radii`` (influence, cutoff) and ``moving`` per threat."""
+        self.time_s = float(row["t_s"]) + time_offset_s
+        lines = [f"#{self.time_s:.3f}"]
+        d = derived
+        uav_t = self._transform(row["lon_deg"], row["lat_deg"], row["alt_m"], np.degrees(row["roll_rad"]),
+                                np.degrees(row["pitch_rad"]), np.degrees(row["yaw_rad"]) % 360.0)
+        self._dynamic = (
+            f"TAS={row['tas_mps']:.2f},AOA={np.degrees(row['alpha_rad']):.2f},Throttle={row['throttle']:.3f},"
+            f"CommandedNz={row['nz_cmd_g']:.4f},AchievedNz={row['nz_g']:.4f},GroundSpeed={d['ground_speed']:.2f},"
+            f"WindSpeed={d['wind_speed']:.2f},WindDirection={d['wind_from']:.1f}")
+        lines.append(self._object(UAV_ID, uav_t, f",Type=Air+FixedWing,Name="
+                                  f"{escape_text(self.aircraft.upper())},CallSign=UAV,Color=Blue,Coalition=Allies",
+                                  self._dynamic, always=True))
+        tgt_t = self._transform(row["target_lon_deg"], row["target_lat_deg"], row["target_alt_m"], 0.0, 0.0,
+                                d["target_yaw"])
+        lines.append(self._object(TARGET_ID, tgt_t, ",Type=Ground+Vehicle,Name=Target,Color=Green,Coalition=Allies"))
+        for k in range(len(radii)):
+            obj = threat_id(k)
+            if not np.isfinite(row["threat_lat_deg"][k]):
+                if obj in self._last:
+                    lines.append(f"-{object_id(obj)}")
+                    del self._last[obj], self._static[obj]
                 continue
-            last_written[threat_id(k)] = thr_t
-            yield f"{object_id(threat_id(k))},T={thr_t}" + ("" if i else _threat_properties(recording, k))
+            thr_t = self._transform(row["threat_lon_deg"][k], row["threat_lat_deg"][k], row["threat_alt_m"][k],
+                                    0.0, 0.0, d["threat_yaw"][k])
+            lines.append(self._object(obj, thr_t, _threat_properties(k, *radii[k], moving[k])))
+        for event in events:
+            lines.extend(_event_lines(event))
+        return [line for line in lines if line]
 
-        for event in events_by_step.get(i, ()):
-            yield from _event_lines(event)
+    def _object(self, obj: int, t: str, static: str, dynamic: str = "", always: bool = False) -> str:
+        """The object's line, or '' when nothing about it changed."""
+        new = obj not in self._last
+        if not (new or always or self._last[obj] != t):
+            return ""
+        self._last[obj] = t
+        if new:
+            self._static[obj] = static
+        return f"{object_id(obj)},T={t}" + (f",{dynamic}" if dynamic else "") + (static if new else "")
+
+    def _transform(self, lon: float, lat: float, alt: float, roll: float, pitch: float, yaw: float) -> str:
+        """One T form for every object (6 components) so Tacview never has to upgrade a representation."""
+        return (f"{lon - self.ref_lon_deg:.7f}|{lat - self.ref_lat_deg:.7f}|{alt:.2f}"
+                f"|{roll:.2f}|{pitch:.2f}|{yaw:.2f}")
 
 
-def _transform(h, lon: float, lat: float, alt: float, roll: float, pitch: float, yaw: float) -> str:
-    """One T form for every object (6 components) so Tacview never has to upgrade a representation."""
-    return (f"{lon - h.ref_lon_deg:.7f}|{lat - h.ref_lat_deg:.7f}|{alt:.2f}"
-            f"|{roll:.2f}|{pitch:.2f}|{yaw:.2f}")
-
-
-def _threat_properties(recording: Recording, k: int) -> str:
-    radius = float(recording["threat_radius_m"][k])
-    cutoff = float(recording["threat_cutoff_m"][k])
-    moving = np.ptp(recording["threat_east_m"][:, k]) > 0 or np.ptp(recording["threat_north_m"][:, k]) > 0
+def _threat_properties(k: int, radius: float, cutoff: float, moving: bool) -> str:
     kind = "Ground+AntiAircraft" if moving else "Ground+Static+AntiAircraft"
     label = escape_text(f"influence {radius:.0f} m, cutoff {cutoff:.0f} m")
     return (f",Type={kind},Name={threat_label(k)},Color=Red,Coalition=Enemies,"
