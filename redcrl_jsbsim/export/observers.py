@@ -1,4 +1,5 @@
-"""Episode observers (see runner.rollout.EpisodeObserver): the episode recorder and the live MAVLink link."""
+"""Episode observers (see runner.rollout.EpisodeObserver): the episode recorder, the live MAVLink link and the
+live Tacview stream."""
 
 from __future__ import annotations
 
@@ -11,10 +12,13 @@ import numpy as np
 from redcrl_jsbsim import ENV_ID
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.validate import check_output_dir
+from redcrl_jsbsim.export.acmi import AcmiWriter, derived_columns
 from redcrl_jsbsim.export.capture import EpisodeCapture, frame_from_snapshot
 from redcrl_jsbsim.export.events import EventTracker
 from redcrl_jsbsim.export.mavlink_link import MavlinkLink, episode_params
 from redcrl_jsbsim.export.recording import save_recording
+from redcrl_jsbsim.export.software import describe_software, software_versions
+from redcrl_jsbsim.export.tacview_live import TacviewServer
 
 if TYPE_CHECKING:  # the observer protocol's start record; runner never imports export
     from redcrl_jsbsim.runner.rollout import EpisodeStart
@@ -63,7 +67,8 @@ class EpisodeRecorder:
 
 
 class MavlinkObserver:
-    """Stream an evaluation live to a ground station; it owns (and closes) its link."""
+    """Stream an evaluation live to a ground station; it owns (and closes) its link, and attaches the link's
+    operator (if any) to every episode."""
 
     def __init__(self, link: MavlinkLink) -> None:
         self.link = link
@@ -71,6 +76,8 @@ class MavlinkObserver:
 
     def on_reset(self, env: gym.Env, obs: np.ndarray, info: dict[str, Any], start: EpisodeStart) -> None:
         core = env.unwrapped
+        if self.link.operator is not None:
+            self.link.operator.attach(env)
         snapshot = core.snapshot()
         self.link.set_params(episode_params(float(info["r_det_m"]), len(snapshot.threats),
                                             core.scenario.timing.decision_period_s))
@@ -81,6 +88,8 @@ class MavlinkObserver:
     def on_step(self, env: gym.Env, action: np.ndarray, obs: np.ndarray, reward: float, terminated: bool,
                 truncated: bool, info: dict[str, Any]) -> None:
         snapshot = env.unwrapped.snapshot()
+        if self.link.operator is not None:
+            self.link.operator.stepped()
         events = self._tracker.step(snapshot.step, snapshot.t_s, info)
         self.link.send_frame(frame_from_snapshot(snapshot, info["distance_to_target_m"]), events)
 
@@ -89,3 +98,49 @@ class MavlinkObserver:
 
     def close(self) -> None:
         self.link.close()
+
+
+class TacviewObserver:
+    """Stream episodes live to Tacview viewers (:class:`~redcrl_jsbsim.export.tacview_live.TacviewServer`, owned
+    and closed by it): one continuous stream, each new episode one second after the last, its objects anew."""
+
+    def __init__(self, server: TacviewServer) -> None:
+        self.server = server
+        self._writer: AcmiWriter | None = None
+        self._header: list[str] = []
+        self._tracker = EventTracker()
+        self._offset_s = 0.0
+        server.set_join_lines(lambda: self._header + (self._writer.state_lines() if self._writer else []))
+
+    def on_reset(self, env: gym.Env, obs: np.ndarray, info: dict[str, Any], start: EpisodeStart) -> None:
+        core = env.unwrapped
+        snapshot = core.snapshot()
+        lines: list[str] = []
+        if self._writer is None:
+            self._writer = AcmiWriter(snapshot.ref_lat_deg, snapshot.ref_lon_deg, core.flight.spec.name)
+            self._header = self._writer.header_lines(
+                f"REDCRL live: {core.scenario.name}", describe_software(software_versions()),
+                "redcrl_jsbsim.export.tacview_live", f"Aircraft {core.flight.spec.name}, scenario {core.scenario.name}")
+        else:
+            self._offset_s = self._writer.time_s + 1.0
+            lines = self._writer.remove_all()
+        self._send(snapshot, info, self._tracker.reset(snapshot.t_s, info), lines)
+
+    def on_step(self, env: gym.Env, action: np.ndarray, obs: np.ndarray, reward: float, terminated: bool,
+                truncated: bool, info: dict[str, Any]) -> None:
+        snapshot = env.unwrapped.snapshot()
+        self._send(snapshot, info, self._tracker.step(snapshot.step, snapshot.t_s, info))
+
+    def _send(self, snapshot, info: dict[str, Any], events, lines: list[str] | None = None) -> None:
+        row = frame_from_snapshot(snapshot, info["distance_to_target_m"])._asdict()
+        radii = [(t.influence_radius_m, t.cutoff_radius_m) for t in snapshot.threats]
+        moving = [t.speed_mps > 0.0 for t in snapshot.threats]
+        frame = self._writer.frame_lines(row, derived_columns(row), radii, moving, events,  # type: ignore[union-attr]
+                                         self._offset_s)
+        self.server.send((lines or []) + frame)
+
+    def on_episode_end(self, env: gym.Env, info: dict[str, Any]) -> None:
+        self.server.service()
+
+    def close(self) -> None:
+        self.server.close()
