@@ -3,6 +3,7 @@
     python -m redcrl_jsbsim.replay runs/eval/episode_00000_seed_0.npz --acmi out/ep0.zip.acmi --plot out/ep0.png
     python -m redcrl_jsbsim.replay EPISODE --mavlink udpout:127.0.0.1:14550 --speed 4
     python -m redcrl_jsbsim.replay EPISODE --verify
+    python -m redcrl_jsbsim.replay EPISODE --tacview-live 42674 --speed 2   # to Tacview's real-time telemetry
     redcrl-replay EPISODE --verify          # the same, installed as a console command
 
 Episodes come from ``python evaluate.py ... --record DIR``. Without an action
@@ -18,6 +19,7 @@ import os
 import sys
 
 from redcrl_jsbsim.cli import add_version, process_entry
+from redcrl_jsbsim.commands.live_options import add_tacview_arguments, check_tacview_arguments, open_tacview
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.export.acmi import TEXT_SUFFIX, ZIP_SUFFIX, write_acmi
 from redcrl_jsbsim.export.recording import Recording, load_recording
@@ -35,7 +37,9 @@ def build_parser(prog: str | None = None) -> argparse.ArgumentParser:
     parser.add_argument("--mavlink", metavar="ENDPOINT",
                         help="send to a ground station: udpout:HOST:PORT (QGroundControl: udpout:127.0.0.1:14550), "
                              "udpin:HOST:PORT or tcpin:HOST:PORT")
-    parser.add_argument("--speed", type=float, default=1.0, help="MAVLink replay speed, x real time (default: 1)")
+    add_tacview_arguments(parser)
+    parser.add_argument("--speed", type=float, default=1.0,
+                        help="MAVLink / live Tacview replay speed, x real time (default: 1)")
     parser.add_argument("--verify", action="store_true",
                         help="re-simulate from seed and actions and report the largest deviation (must be 0)")
     parser.add_argument("--no-progress", action="store_true", help="hide the progress bar of a MAVLink replay")
@@ -50,14 +54,18 @@ def check_arguments(args: argparse.Namespace) -> None:
         check_output_dir(args.csv, "--csv")
     if args.plot is not None:
         check_output_file(args.plot, "--plot", (".png",))
-    if args.mavlink is None and args.speed != 1.0:
-        raise ConfigError("--speed", None, "--mavlink as well (the speed paces a MAVLink replay)")
-    if args.mavlink is not None:
-        from redcrl_jsbsim.export.mavlink_transport import parse_endpoint
+    live = args.mavlink is not None or args.tacview_live is not None
+    if not live and args.speed != 1.0:
+        raise ConfigError("--speed", None, "--mavlink or --tacview-live as well (the speed paces a live replay)")
+    check_tacview_arguments(args)
+    if live:
         from redcrl_jsbsim.export.pacer import check_speed
 
-        parse_endpoint(args.mavlink)
         check_speed(args.speed)
+    if args.mavlink is not None:
+        from redcrl_jsbsim.export.mavlink_transport import parse_endpoint
+
+        parse_endpoint(args.mavlink)
 
 
 def describe(path: str, recording: Recording) -> str:
@@ -92,18 +100,29 @@ def run(args: argparse.Namespace) -> int:
         from redcrl_jsbsim.export.plot_trajectory import plot_trajectory
 
         print(f"wrote {plot_trajectory(recording, args.plot)}")
-    if args.mavlink is not None:
-        from redcrl_jsbsim.export.mavlink_link import MavlinkLink
-        from redcrl_jsbsim.export.pacer import play_recording
-
-        link = MavlinkLink(args.mavlink)
-        try:
-            play_recording(recording, link, args.speed, show_progress=not args.no_progress)
-        finally:
-            link.close()
-    if not (args.verify or args.acmi or args.csv or args.plot or args.mavlink):
+    if args.mavlink is not None or args.tacview_live is not None:
+        play_live(args, recording)
+    if not (args.verify or args.acmi or args.csv or args.plot or args.mavlink or args.tacview_live):
         print(describe(args.episode, recording))
     return status
+
+
+def play_live(args: argparse.Namespace, recording: Recording) -> None:
+    """--mavlink / --tacview-live: the recording paced at --speed to the ground station and the viewers."""
+    from redcrl_jsbsim.export.mavlink_link import MavlinkLink
+    from redcrl_jsbsim.export.pacer import play_recording
+
+    link = MavlinkLink(args.mavlink) if args.mavlink is not None else None
+    server = None
+    try:
+        server = open_tacview(args)
+        if server is not None:
+            print("Tacview: {}:{}".format(*server.local_address()), flush=True)
+        play_recording(recording, link, args.speed, show_progress=not args.no_progress, tacview=server)
+    finally:
+        for sink in (link, server):
+            if sink is not None:
+                sink.close()
 
 
 def main(argv: list[str] | None = None, prog: str | None = None) -> int:

@@ -27,6 +27,7 @@ import gymnasium as gym
 from redcrl_jsbsim.agent.agent import Agent, resolve_device, set_cpu_threads
 from redcrl_jsbsim.atomic import write_atomically
 from redcrl_jsbsim.cli import add_version, non_negative_int, positive_float, positive_int, process_entry, seed
+from redcrl_jsbsim.commands.live_options import add_tacview_arguments, check_tacview_arguments, open_tacview
 from redcrl_jsbsim.errors import ConfigError, WorkerFailure
 from redcrl_jsbsim.guidance import RandomPolicy, ScriptedGuidance
 from redcrl_jsbsim.paths import RUNS_DIR
@@ -76,6 +77,7 @@ def build_parser() -> argparse.ArgumentParser:
                         help="save every episode to DIR/episode_<i>_seed_<s>.npz (replay: python -m redcrl_jsbsim.replay)")
     parser.add_argument("--mavlink", metavar="ENDPOINT", default=None,
                         help="stream live to a ground station, e.g. udpout:127.0.0.1:14550 (QGroundControl)")
+    add_tacview_arguments(parser)
     parser.add_argument("--workers", type=non_negative_int, default=0, metavar="N",
                         help="play the episodes on N processes (same seeds, same results, same order as 0, the "
                              "default: in this process)")
@@ -114,18 +116,22 @@ def make_policy(args: argparse.Namespace, env: gym.Env) -> Policy:
 
 def make_observers(args: argparse.Namespace, env: gym.Env) -> list[EpisodeObserver]:
     observers: list[EpisodeObserver] = []
-    if args.record is None and args.mavlink is None:
+    if args.record is None and args.mavlink is None and args.tacview_live is None:
         return observers
     from redcrl_jsbsim.export.mavlink_transport import parse_endpoint
-    from redcrl_jsbsim.export.observers import EpisodeRecorder, MavlinkObserver
+    from redcrl_jsbsim.export.observers import EpisodeRecorder, MavlinkObserver, TacviewObserver
 
     endpoint = parse_endpoint(args.mavlink) if args.mavlink is not None else None  # fail before creating anything
     if args.record is not None:
         observers.append(EpisodeRecorder(args.record))
     if endpoint is not None:
         from redcrl_jsbsim.export.mavlink_link import MavlinkLink
+        from redcrl_jsbsim.export.operator_link import EnvOperator
 
-        observers.append(MavlinkObserver(MavlinkLink(endpoint)))
+        observers.append(MavlinkObserver(MavlinkLink(endpoint, operator=EnvOperator(writable=False))))
+    server = open_tacview(args)
+    if server is not None:
+        observers.append(TacviewObserver(server))
     return observers
 
 
@@ -161,8 +167,9 @@ def episodes(args: argparse.Namespace, env: gym.Env, policy: Policy, observers: 
 
 
 def check_workers(args: argparse.Namespace) -> None:
-    if args.workers and (args.record or args.mavlink):
-        raise ConfigError(None, "--record/--mavlink", "--workers 0: recording and streaming run in this process")
+    if args.workers and (args.record or args.mavlink or args.tacview_live):
+        raise ConfigError(None, "--record/--mavlink/--tacview-live",
+                          "--workers 0: recording and streaming run in this process")
     if args.workers and args.policy == "random":
         raise ConfigError(None, "--workers", "0 with --policy random (its stream runs across episodes, so "
                                              "spreading them would change them)")
@@ -215,6 +222,7 @@ def check_arguments(args: argparse.Namespace) -> None:
         check_output_dir(out_dir(args), "--out")
     if args.record is not None:
         check_output_dir(args.record, "--record")
+    check_tacview_arguments(args)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -225,9 +233,10 @@ def main(argv: list[str] | None = None) -> int:
     env = None
     try:
         swept = args.threat_sweep is not None or args.sweep is not None
-        if (args.runs or swept) and (args.record or args.mavlink):
+        if (args.runs or swept) and (args.record or args.mavlink or args.tacview_live):
             mode = "--runs" if args.runs else "--threat-sweep / --sweep"
-            raise ConfigError(None, "--record/--mavlink", f"a plain evaluation; {mode} does not record or stream")
+            raise ConfigError(None, "--record/--mavlink/--tacview-live",
+                              f"a plain evaluation; {mode} does not record or stream")
         check_arguments(args)
         if args.runs:
             return compare_runs(args)

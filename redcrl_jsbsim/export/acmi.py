@@ -59,11 +59,12 @@ def reference_time(ref_lon_deg: float) -> str:
     return f"{REFERENCE_DATE}T{hours:02d}:{rest // 60:02d}:{rest % 60:02d}Z"
 
 
-def acmi_lines(recording: Recording) -> Iterator[str]:
-    """The file's lines, without line ends (a newline inside escaped text is part of its line)."""
+def acmi_lines(recording: Recording, writer: AcmiWriter | None = None) -> Iterator[str]:
+    """The file's lines, without line ends (a newline inside escaped text is part of its line); ``writer``: a
+    fresh :class:`AcmiWriter` of the recording's reference to watch (a live replay asks it for the state)."""
     h = recording.header
     a = recording.columns()
-    writer = AcmiWriter(h.ref_lat_deg, h.ref_lon_deg, h.aircraft)
+    writer = writer or AcmiWriter(h.ref_lat_deg, h.ref_lon_deg, h.aircraft)
     outcome = h.reason or "no outcome"
     yield from writer.header_lines(
         f"REDCRL episode {h.episode_index}: {Path(h.scenario.path).stem}, seed {h.seed}, {outcome}",
@@ -83,6 +84,27 @@ def acmi_lines(recording: Recording) -> Iterator[str]:
 
 
 _PER_EPISODE = frozenset({"threat_radius_m", "threat_cutoff_m"})
+
+
+def acmi_frames(recording: Recording, writer: AcmiWriter) -> tuple[list[str], Iterator[list[str]]]:
+    """(header lines, the lines of each step in turn), for streaming a recording."""
+    lines = acmi_lines(recording, writer)
+    header: list[str] = []
+    for line in lines:
+        if line.startswith("#"):
+            break
+        header.append(line)
+
+    def steps() -> Iterator[list[str]]:
+        group = [line]
+        for rest in lines:
+            if rest.startswith("#"):
+                yield group
+                group = []
+            group.append(rest)
+        yield group
+
+    return header, steps()
 
 
 def derived_columns(a) -> dict[str, np.ndarray]:

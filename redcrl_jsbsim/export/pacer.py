@@ -1,4 +1,4 @@
-"""Replay a recording over MAVLink at real time times a speed factor."""
+"""Replay a recording over MAVLink and / or to live Tacview viewers at real time times a speed factor."""
 
 from __future__ import annotations
 
@@ -11,7 +11,9 @@ from tqdm import tqdm
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.export.events import EpisodeEvent
 from redcrl_jsbsim.export.mavlink_link import MavlinkLink, episode_params
+from redcrl_jsbsim.export.acmi import AcmiWriter, acmi_frames
 from redcrl_jsbsim.export.recording import Recording
+from redcrl_jsbsim.export.tacview_live import TacviewServer
 
 POLL_S = 0.05
 """Longest sleep between answers to the ground station while waiting for the next frame."""
@@ -25,29 +27,43 @@ def check_speed(speed: float) -> float:
 
 def play_recording(
     recording: Recording,
-    link: MavlinkLink,
+    link: MavlinkLink | None,
     speed: float = 1.0,
     clock: Callable[[], float] = time.monotonic,
     sleep: Callable[[float], None] = time.sleep,
     show_progress: bool = True,
+    tacview: TacviewServer | None = None,
 ) -> None:
-    """Send every frame when its (scaled) time comes; answer the ground station meanwhile."""
+    """Send every frame when its (scaled) time comes, to the ground station and / or the Tacview viewers;
+    answer them meanwhile."""
     speed = check_speed(speed)
     h = recording.header
-    link.set_params(episode_params(h.r_det_m, recording.n_threats, h.decision_period_s))
-    link.begin_episode()
+    services = [sink.service for sink in (link, tacview) if sink is not None]
+    if link is not None:
+        link.set_params(episode_params(h.r_det_m, recording.n_threats, h.decision_period_s))
+        link.begin_episode()
+    acmi_steps = None
+    if tacview is not None:
+        writer = AcmiWriter(h.ref_lat_deg, h.ref_lon_deg, h.aircraft)
+        header, acmi_steps = acmi_frames(recording, writer)
+        tacview.set_join_lines(lambda: header + writer.state_lines())
     events: dict[int, list[EpisodeEvent]] = {}
     for event in recording.events:
         events.setdefault(event.step, []).append(event)
     t = recording["t_s"]
     start = clock()
-    steps = tqdm(range(recording.n_steps), desc=f"MAVLink replay x{speed:g} -> {link.endpoint}",
+    where = link.endpoint if link is not None else "Tacview"
+    steps = tqdm(range(recording.n_steps), desc=f"live replay x{speed:g} -> {where}",
                  unit="step", disable=not show_progress)
     for i in steps:
         due = start + (t[i] - t[0]) / speed
         while (wait := due - clock()) > 0:
-            link.service()
+            for service in services:
+                service()
             sleep(min(wait, POLL_S))
-        link.send_frame(recording.frame(i), events.get(i, ()))
+        if link is not None:
+            link.send_frame(recording.frame(i), events.get(i, ()))
+        if acmi_steps is not None:
+            tacview.send(next(acmi_steps))  # type: ignore[union-attr]
         if i % 10 == 0:
             steps.set_postfix(sim_t=f"{t[i]:.1f}s", alt=f"{recording['alt_m'][i]:.0f}m", refresh=False)
