@@ -45,6 +45,16 @@ def read_key(path: str | Path, source: str = "--signing-key") -> bytes:
     return hashlib.sha256(text.encode("utf-8")).digest()
 
 
+def _signature_first(key: bytes, check):
+    """pymavlink's check records a stream's time stamp before it compares the signature, so one wrongly signed
+    message with a late time stamp would lock the real ground station out; compare first."""
+    def checked(msgbuf, src_system: int, src_component: int) -> bool:
+        if hashlib.sha256(key + bytes(msgbuf[:-6])).digest()[:6] != bytes(msgbuf[-6:]):
+            return False
+        return check(msgbuf, src_system, src_component)
+    return checked
+
+
 class LinkSecurity:
     """The link's gates: ``gcs_host`` (None = any address) and an optional signing ``key``."""
 
@@ -63,6 +73,7 @@ class LinkSecurity:
         mav.signing.link_id = 0
         mav.signing.timestamp = int((time.time() - _SIGNING_EPOCH_S) * 100_000)
         mav.signing.allow_unsigned_callback = lambda _mav, _msg_id: True
+        mav.check_signature = _signature_first(self.key, mav.check_signature)
 
     def allows(self, message, changes: bool) -> bool:
         """Whether ``message`` may take effect; a refused one is counted."""
