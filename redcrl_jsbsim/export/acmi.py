@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import io
 import zipfile
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import numpy as np
@@ -172,12 +172,12 @@ class AcmiWriter:
             f"TAS={row['tas_mps']:.2f},AOA={np.degrees(row['alpha_rad']):.2f},Throttle={row['throttle']:.3f},"
             f"CommandedNz={row['nz_cmd_g']:.4f},AchievedNz={row['nz_g']:.4f},GroundSpeed={d['ground_speed']:.2f},"
             f"WindSpeed={d['wind_speed']:.2f},WindDirection={d['wind_from']:.1f}")
-        lines.append(self._object(UAV_ID, uav_t, f",Type=Air+FixedWing,Name="
+        lines.append(self._object(UAV_ID, uav_t, lambda: f",Type=Air+FixedWing,Name="
                                   f"{escape_text(self.aircraft.upper())},CallSign=UAV,Color=Blue,Coalition=Allies",
                                   self._dynamic, always=True))
         tgt_t = self._transform(row["target_lon_deg"], row["target_lat_deg"], row["target_alt_m"], 0.0, 0.0,
                                 d["target_yaw"])
-        lines.append(self._object(TARGET_ID, tgt_t, ",Type=Ground+Vehicle,Name=Target,Color=Green,Coalition=Allies"))
+        lines.append(self._object(TARGET_ID, tgt_t, lambda: _TARGET_PROPERTIES))
         for k in range(len(radii)):
             obj = threat_id(k)
             if not np.isfinite(row["threat_lat_deg"][k]):
@@ -187,25 +187,29 @@ class AcmiWriter:
                 continue
             thr_t = self._transform(row["threat_lon_deg"][k], row["threat_lat_deg"][k], row["threat_alt_m"][k],
                                     0.0, 0.0, d["threat_yaw"][k])
-            lines.append(self._object(obj, thr_t, _threat_properties(k, *radii[k], moving[k])))
+            lines.append(self._object(obj, thr_t, lambda: _threat_properties(k, *radii[k], moving[k])))
         for event in events:
             lines.extend(_event_lines(event))
         return [line for line in lines if line]
 
-    def _object(self, obj: int, t: str, static: str, dynamic: str = "", always: bool = False) -> str:
-        """The object's line, or '' when nothing about it changed."""
+    def _object(self, obj: int, t: str, static: Callable[[], str], dynamic: str = "", always: bool = False) -> str:
+        """The object's line, or '' when nothing about it changed; ``static()`` is asked for a new object only."""
         new = obj not in self._last
         if not (new or always or self._last[obj] != t):
             return ""
         self._last[obj] = t
-        if new:
-            self._static[obj] = static
-        return f"{object_id(obj)},T={t}" + (f",{dynamic}" if dynamic else "") + (static if new else "")
+        if not new:
+            return f"{object_id(obj)},T={t}" + (f",{dynamic}" if dynamic else "")
+        self._static[obj] = props = static()
+        return f"{object_id(obj)},T={t}" + (f",{dynamic}" if dynamic else "") + props
 
     def _transform(self, lon: float, lat: float, alt: float, roll: float, pitch: float, yaw: float) -> str:
         """One T form for every object (6 components) so Tacview never has to upgrade a representation."""
         return (f"{lon - self.ref_lon_deg:.7f}|{lat - self.ref_lat_deg:.7f}|{alt:.2f}"
                 f"|{roll:.2f}|{pitch:.2f}|{yaw:.2f}")
+
+
+_TARGET_PROPERTIES = ",Type=Ground+Vehicle,Name=Target,Color=Green,Coalition=Allies"
 
 
 def _threat_properties(k: int, radius: float, cutoff: float, moving: bool) -> str:

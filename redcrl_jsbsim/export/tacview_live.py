@@ -19,6 +19,7 @@ socket fails (it left) is dropped, so the simulation runs at its own pace.
 from __future__ import annotations
 
 import socket
+import time
 import zlib
 from typing import Callable, NamedTuple
 
@@ -28,6 +29,10 @@ DEFAULT_PORT = 42674
 MAGIC = b"XtraLib.Stream.0\nTacview.RealTimeTelemetry.0\n"
 MAX_HANDSHAKE_BYTES = 4096
 MAX_BUFFER_BYTES = 1 << 20
+POLL_S = 0.05
+"""How often (wall seconds) the server looks for new viewers and for viewers that left."""
+KERNEL_BUFFER_BYTES = 1 << 17
+"""Each viewer's socket send buffer: fixed, so a stalled viewer is noticed after a bounded amount of data."""
 _EXPECTED = "[HOST:]PORT with HOST an IPv4 address or localhost (default 127.0.0.1) and PORT 0..65535"
 
 
@@ -77,6 +82,7 @@ class TacviewServer:
         self._max = max_buffer_bytes
         self._viewers: list[_Viewer] = []
         self._joining: Callable[[], list[str]] = list
+        self._polled = -POLL_S
         self.dropped = 0
         """Viewers dropped: stalled, gone, or a wrong handshake or password."""
 
@@ -102,13 +108,17 @@ class TacviewServer:
         self.service()
 
     def service(self) -> None:
-        """Accept viewers, read their handshakes, flush buffers, drop the stalled and the gone."""
-        self._accept()
+        """Flush buffers; every POLL_S also accept viewers, read handshakes and notice viewers that left."""
+        now = time.monotonic()
+        poll = now - self._polled >= POLL_S
+        if poll:
+            self._polled = now
+            self._accept()
         for viewer in list(self._viewers):
-            if not viewer.ready:
+            if not viewer.ready and poll:
                 self._read_handshake(viewer)
             if viewer in self._viewers:
-                self._flush(viewer)
+                self._flush(viewer, poll)
 
     def close(self) -> None:
         for viewer in list(self._viewers):
@@ -123,6 +133,7 @@ class TacviewServer:
                 return
             sock.setblocking(False)
             sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+            sock.setsockopt(socket.SOL_SOCKET, socket.SO_SNDBUF, KERNEL_BUFFER_BYTES)
             viewer = _Viewer(sock)
             self._viewers.append(viewer)
             viewer.outbox += self._hello
@@ -163,7 +174,7 @@ class TacviewServer:
             return
         viewer.outbox += data
 
-    def _flush(self, viewer: _Viewer) -> None:
+    def _flush(self, viewer: _Viewer, poll: bool) -> None:
         while viewer.outbox:
             try:
                 sent = viewer.sock.send(viewer.outbox)
@@ -173,7 +184,7 @@ class TacviewServer:
                 self._drop(viewer)
                 return
             del viewer.outbox[:sent]
-        if viewer.ready:  # a viewer says nothing after its handshake: anything readable is its leaving
+        if viewer.ready and poll:  # a viewer says nothing after its handshake: anything readable is its leaving
             try:
                 if viewer.sock.recv(4096) == b"":
                     self._drop(viewer)
