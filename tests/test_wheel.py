@@ -89,7 +89,7 @@ def test_gym_make_and_scenarios_by_name_from_anywhere(installed: tuple[Path, Pat
     assert shape.strip() == "(11,)"
 
 
-@pytest.mark.parametrize("command", ["redcrl-train", "redcrl-evaluate", "redcrl-replay"])
+@pytest.mark.parametrize("command", ["redcrl-train", "redcrl-evaluate", "redcrl-replay", "redcrl-fly"])
 def test_console_commands_print_their_version(installed: tuple[Path, Path, dict[str, str]], tmp_path: Path,
                                               command: str) -> None:
     _, bin_dir, env = installed
