@@ -124,7 +124,7 @@ def test_a_fence_upload_adds_a_threat_that_the_observation_sees():
     assert env.unwrapped.observation_scale.decode(obs).d_front_m == pytest.approx(3000.0, abs=60.0)  # 3 km ahead
 
 
-def test_pause_stops_simulated_time_and_continue_resumes_it():
+def test_pause_stops_simulated_time_hold_circles_and_mission_start_begins_the_next_episode():
     with Fly("--policy", "scripted", *QUICK, "--speed", "2") as fly:
         gcs = Gcs(fly.port)
         gcs.hello()
@@ -134,9 +134,37 @@ def test_pause_stops_simulated_time_and_continue_resumes_it():
         heartbeat = gcs.recv("HEARTBEAT", 1.5)
         ack = gcs.command_int(m.MAV_CMD_DO_PAUSE_CONTINUE, p1=1)
         resumed = gcs.recv("GLOBAL_POSITION_INT", 2.0, where=lambda msg: msg.time_boot_ms > t_paused)
+        gcs.mav.set_mode_send(1, m.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, 1)  # HOLD
+        hold = gcs.recv("COMMAND_ACK", where=lambda msg: msg.command == m.MAV_CMD_DO_SET_MODE)
+        holding = gcs.recv("HEARTBEAT", 2.0, where=lambda msg: msg.custom_mode == 1)
+        gcs.recv("ATTITUDE", 3.0, where=lambda msg: msg.roll > 0.8)  # banked into the hold's right turn
+        rolls = [gcs.recv("ATTITUDE", 1.0).roll for _ in range(10)]
+        restart = gcs.command_int(m.MAV_CMD_MISSION_START)
+        fresh = gcs.recv("STATUSTEXT", 3.0, where=lambda msg: "R_det" in msg.text)  # the next episode's start
     assert all(msg is None or msg.time_boot_ms <= t_paused for msg in later)
     assert heartbeat is not None  # the link stays up
     assert ack.result == m.MAV_RESULT_ACCEPTED and resumed is not None
+    assert hold.result == m.MAV_RESULT_ACCEPTED and holding is not None
+    assert min(rolls) > 0.8  # a steady right turn: 2 g at the f16's 4 g limit is about 60 degrees of bank
+    assert restart.result == m.MAV_RESULT_ACCEPTED and fresh is not None
+    assert "episode 0: ended by the operator" in fly.output()
+
+
+@pytest.mark.parametrize("flags, expected", [
+    (["--mavlink", "udpin:1.2.3:14550"], "error: --mavlink: host"),
+    (["--gcs", "nohost"], "error: --gcs: host"),
+    (["--signing-key", "/nonexistent/key"], "error: --signing-key"),
+    (["--tacview-live", "70000"], "error: --tacview-live: port"),
+    (["--tacview-password", "x"], "error: --tacview-password"),
+    (["--policy", "no_such_policy"], "error: "),
+])
+def test_bad_flags_are_one_error_line_and_status_2(flags, expected, capsys, tmp_path):
+    from redcrl_jsbsim.commands import fly
+
+    assert fly.main(["--scenario", "lrgde_quick", "--record", str(tmp_path / "out"), *flags]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith(expected) and len(err.splitlines()) == 1, err
+    assert not (tmp_path / "out").exists()
 
 
 def test_bad_commands_are_refused_with_a_reason_and_change_nothing():

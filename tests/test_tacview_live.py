@@ -5,6 +5,7 @@ without holding the run back (its speed: bench/tacview_stall.py)."""
 from __future__ import annotations
 
 import socket
+import threading
 import time
 
 import pytest
@@ -115,3 +116,41 @@ def test_tacview_addresses(text, expected):
     from redcrl_jsbsim.export.tacview_live import parse_tacview_address
 
     assert tuple(parse_tacview_address(text)) == expected
+
+
+def test_a_replay_streams_the_recording_to_a_viewer(tmp_path):
+    from export_support import record_episodes
+    from redcrl_jsbsim.export.pacer import play_recording
+    from redcrl_jsbsim.export.recording import load_recording
+
+    recording = load_recording(record_episodes(tmp_path, 1, seed=2)[0])
+    server = TacviewServer(TacviewAddress(LOOPBACK, 0))
+    received: list[bytes] = []
+
+    def watch() -> None:
+        sock, _ = connect(server.local_address()[1])
+        received.append(read_for(sock, 30.0))  # until the host closes
+        sock.close()
+
+    viewer = threading.Thread(target=watch)
+    viewer.start()
+    try:
+        while not server.viewers:  # play once the viewer is in
+            server.service()
+            time.sleep(0.01)
+        play_recording(recording, None, speed=50.0, show_progress=False, tacview=server)
+    finally:
+        server.close()
+    viewer.join(30)
+    acmi = read_acmi(complete_lines(received[0]))
+    assert acmi.frame_times[-1] == pytest.approx(recording["t_s"][-1], abs=5e-4)
+    assert len(acmi.frame_times) >= recording.n_steps
+    assert {UAV_ID, TARGET_ID} <= set(acmi.objects)
+
+
+def test_evaluate_streams_to_tacview(capsys):
+    from redcrl_jsbsim.commands import evaluate
+
+    assert evaluate.main(["--scenario", "lrgde_quick", "--episodes", "1", "--no-progress",
+                          "--tacview-live", f"{LOOPBACK}:0"]) == 0
+    assert "SR" in capsys.readouterr().out

@@ -74,7 +74,7 @@ def policy_arguments(args: argparse.Namespace) -> argparse.Namespace:
                               checkpoint=None if scripted else args.policy, device="cpu", seed=args.seed)
 
 
-def open_observers(args: argparse.Namespace, operator: Any) -> tuple[list[Any], list[Any]]:
+def open_observers(args: argparse.Namespace, operator: Any, security: Any) -> tuple[list[Any], list[Any]]:
     """(observers, services): the recorder, the MAVLink link, Tacview and the live pacing, in that order."""
     from redcrl_jsbsim.export.live import LiveControl
     from redcrl_jsbsim.export.mavlink_link import MavlinkLink
@@ -83,7 +83,7 @@ def open_observers(args: argparse.Namespace, operator: Any) -> tuple[list[Any], 
     observers: list[Any] = []
     if args.record is not None:
         observers.append(EpisodeRecorder(args.record))
-    link = MavlinkLink(args.mavlink, security=link_security(args), operator=operator)
+    link = MavlinkLink(args.mavlink, security=security, operator=operator)
     observers.append(MavlinkObserver(link))
     print(f"MAVLink: {args.mavlink} (bound {link.local_address()[0]}:{link.local_address()[1]}), "
           f"ground station {args.gcs}, signing {'on' if args.signing_key else 'off'}", flush=True)
@@ -105,6 +105,7 @@ def fly(args: argparse.Namespace) -> int:
 
     parse_endpoint(args.mavlink)
     check_tacview_arguments(args)
+    security = link_security(args)
     if args.record is not None:
         check_output_dir(args.record, "--record")
     env = env_for(args.scenario, aircraft=args.aircraft)
@@ -112,7 +113,7 @@ def fly(args: argparse.Namespace) -> int:
     try:
         operator = EnvOperator()
         policy = OperatorPolicy(evaluate.make_policy(policy_arguments(args), env), operator)
-        observers, _ = open_observers(args, operator)
+        observers, _ = open_observers(args, operator, security)
         episode = 0
         while args.episodes == 0 or episode < args.episodes:
             try:
@@ -132,8 +133,8 @@ def fly(args: argparse.Namespace) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    for signum in (signal.SIGINT, signal.SIGTERM):  # also when SIGINT came in ignored (a shell's background job)
-        signal.signal(signum, _stop)
+    # installed first, also when SIGINT came in ignored (a shell's background job); restored on return
+    previous = {signum: signal.signal(signum, _stop) for signum in (signal.SIGINT, signal.SIGTERM)}
     try:
         args = build_parser().parse_args(argv)
         return fly(args)
@@ -143,6 +144,9 @@ def main(argv: list[str] | None = None) -> int:
     except Stopped as stop:
         print("stopped", file=sys.stderr)
         return stop.code
+    finally:
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
 
 
 cli = process_entry(main)

@@ -59,18 +59,30 @@ def reference_time(ref_lon_deg: float) -> str:
     return f"{REFERENCE_DATE}T{hours:02d}:{rest // 60:02d}:{rest % 60:02d}Z"
 
 
-def acmi_lines(recording: Recording, writer: AcmiWriter | None = None) -> Iterator[str]:
-    """The file's lines, without line ends (a newline inside escaped text is part of its line); ``writer``: a
-    fresh :class:`AcmiWriter` of the recording's reference to watch (a live replay asks it for the state)."""
+def acmi_lines(recording: Recording) -> Iterator[str]:
+    """The file's lines, without line ends (a newline inside escaped text is part of its line)."""
+    header, steps = acmi_frames(recording)
+    yield from header
+    for lines in steps:
+        yield from lines
+
+
+def acmi_frames(recording: Recording, writer: AcmiWriter | None = None) -> tuple[list[str], Iterator[list[str]]]:
+    """(header lines, the lines of each step in turn): the file in parts, for streaming; ``writer``: a fresh
+    :class:`AcmiWriter` of the recording's reference to watch (a live replay asks it for the state)."""
     h = recording.header
-    a = recording.columns()
     writer = writer or AcmiWriter(h.ref_lat_deg, h.ref_lon_deg, h.aircraft)
     outcome = h.reason or "no outcome"
-    yield from writer.header_lines(
+    header = writer.header_lines(
         f"REDCRL episode {h.episode_index}: {Path(h.scenario.path).stem}, seed {h.seed}, {outcome}",
         describe_software(h.software), "redcrl_jsbsim.export.acmi",
         (f"Aircraft {h.aircraft}, {recording.n_threats} threats, R_det {h.r_det_m:.0f} m\n"
          f"Scenario {h.scenario.path} (sha256 {h.scenario.sha256[:12]})"))
+    return header, _step_lines(recording, writer)
+
+
+def _step_lines(recording: Recording, writer: AcmiWriter) -> Iterator[list[str]]:
+    a = recording.columns()
     derived = derived_columns(a)
     moving = [bool(np.nanmax(a["threat_east_m"][:, k]) > np.nanmin(a["threat_east_m"][:, k])
                    or np.nanmax(a["threat_north_m"][:, k]) > np.nanmin(a["threat_north_m"][:, k]))
@@ -79,32 +91,11 @@ def acmi_lines(recording: Recording, writer: AcmiWriter | None = None) -> Iterat
     events_by_step = _events_by_step(recording.events)
     for i in range(recording.n_steps):
         row = {name: column[i] for name, column in a.items() if name not in _PER_EPISODE}
-        yield from writer.frame_lines(row, {name: column[i] for name, column in derived.items()},
-                                      radii, moving, events_by_step.get(i, ()))
+        yield writer.frame_lines(row, {name: column[i] for name, column in derived.items()},
+                                 radii, moving, events_by_step.get(i, ()))
 
 
 _PER_EPISODE = frozenset({"threat_radius_m", "threat_cutoff_m"})
-
-
-def acmi_frames(recording: Recording, writer: AcmiWriter) -> tuple[list[str], Iterator[list[str]]]:
-    """(header lines, the lines of each step in turn), for streaming a recording."""
-    lines = acmi_lines(recording, writer)
-    header: list[str] = []
-    for line in lines:
-        if line.startswith("#"):
-            break
-        header.append(line)
-
-    def steps() -> Iterator[list[str]]:
-        group = [line]
-        for rest in lines:
-            if rest.startswith("#"):
-                yield group
-                group = []
-            group.append(rest)
-        yield group
-
-    return header, steps()
 
 
 def derived_columns(a) -> dict[str, np.ndarray]:

@@ -56,10 +56,11 @@ def password_hash(password: str) -> str:
 
 
 class _Viewer:
-    __slots__ = ("sock", "inbox", "outbox", "ready")
+    __slots__ = ("sock", "inbox", "outbox", "ready", "joined")
 
     def __init__(self, sock: socket.socket) -> None:
-        self.sock, self.inbox, self.outbox, self.ready = sock, bytearray(), bytearray(), False
+        self.sock, self.inbox, self.outbox = sock, bytearray(), bytearray()
+        self.ready = self.joined = False  # past the handshake; sent the header and the state
 
 
 class TacviewServer:
@@ -102,9 +103,11 @@ class TacviewServer:
         """Queue ``lines`` for every viewer past its handshake; never blocks."""
         if lines and self._viewers:
             data = ("\n".join(lines) + "\n").encode("utf-8")
-            for viewer in self._viewers:
-                if viewer.ready:
+            for viewer in list(self._viewers):
+                if viewer.joined:
                     self._queue(viewer, data)
+                elif viewer.ready:
+                    self._join(viewer)  # the state it gets includes these lines
         self.service()
 
     def service(self) -> None:
@@ -164,8 +167,13 @@ class TacviewServer:
             return
         viewer.ready = True
         viewer.inbox.clear()
+        self._join(viewer)
+
+    def _join(self, viewer: _Viewer) -> None:
+        """Send the header and the current state, once there are any (a viewer may come before the run)."""
         lines = self._joining()
         if lines:
+            viewer.joined = True
             self._queue(viewer, ("\n".join(lines) + "\n").encode("utf-8"))
 
     def _queue(self, viewer: _Viewer, data: bytes) -> None:
