@@ -86,7 +86,7 @@ def open_observers(args: argparse.Namespace, operator: Any, security: Any) -> tu
     link = MavlinkLink(args.mavlink, security=security, operator=operator)
     observers.append(MavlinkObserver(link))
     print(f"MAVLink: {args.mavlink} (bound {link.local_address()[0]}:{link.local_address()[1]}), "
-          f"ground station {args.gcs}, signing {'on' if args.signing_key else 'off'}", flush=True)
+          f"ground station {security.gcs_host}, signing {'on' if args.signing_key else 'off'}", flush=True)
     services = [link.service]
     server = open_tacview(args)
     if server is not None:

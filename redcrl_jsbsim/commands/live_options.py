@@ -45,9 +45,11 @@ def add_security_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def link_security(args: argparse.Namespace) -> Any:
-    """The LinkSecurity of the flags (the key file read now)."""
+    """The LinkSecurity of the flags (the key file read now); a ``udpout`` link's ground station is its
+    destination (the connected socket hears nobody else)."""
     from redcrl_jsbsim.export.mavlink_security import LinkSecurity, read_key
     from redcrl_jsbsim.export.mavlink_transport import parse_endpoint
 
-    host = parse_endpoint(f"udpout:{args.gcs}:1", "--gcs").host
+    endpoint = parse_endpoint(args.mavlink)
+    host = endpoint.host if endpoint.kind == "udpout" else parse_endpoint(f"udpout:{args.gcs}:1", "--gcs").host
     return LinkSecurity(host, None if args.signing_key is None else read_key(args.signing_key))

@@ -59,11 +59,13 @@ class MissionProtocol:
 
     # -- download ------------------------------------------------------------------------------------------------
     def on_request_list(self, msg) -> None:
+        """MISSION_REQUEST_LIST: the count, the items fixed for this download."""
         items = self._downloads[msg.mission_type] = self.items(msg.mission_type)
         self._link.mav.send(self._link.mav.mission_count_encode(msg.get_srcSystem(), msg.get_srcComponent(),
                                                                 len(items), msg.mission_type))
 
     def on_request_item(self, msg) -> None:
+        """MISSION_REQUEST_INT / MISSION_REQUEST: one item of the current download."""
         items = self._downloads.get(msg.mission_type)
         if items is None:
             items = self._downloads[msg.mission_type] = self.items(msg.mission_type)
@@ -78,10 +80,12 @@ class MissionProtocol:
             self._link.deg_e7(lat), self._link.deg_e7(lon), alt, msg.mission_type))
 
     def on_ack(self, msg) -> None:
+        """MISSION_ACK of a download: it is over."""
         self._downloads.pop(msg.mission_type, None)
 
     # -- upload --------------------------------------------------------------------------------------------------
     def on_count(self, msg) -> None:
+        """MISSION_COUNT: an upload begins (refused at once when too long or of another type)."""
         m = self._m
         limits = {m.MAV_MISSION_TYPE_MISSION: (1, 1000), m.MAV_MISSION_TYPE_FENCE: (0, MAX_THREATS)}
         if msg.mission_type not in limits:
@@ -99,6 +103,7 @@ class MissionProtocol:
         self._ask()
 
     def on_item(self, msg) -> None:
+        """MISSION_ITEM_INT: the next item of an upload, or a guided 'fly to' (current = 2)."""
         up = self._upload
         if up is None:
             if msg.current == 2:  # guided "fly to" (MAVProxy's `guided LAT LON ALT` without reposition)
@@ -115,6 +120,7 @@ class MissionProtocol:
             self._ask()
 
     def on_clear_all(self, msg) -> None:
+        """MISSION_CLEAR_ALL: the fence may be emptied, the mission may not."""
         m = self._m
         if msg.mission_type != m.MAV_MISSION_TYPE_FENCE:
             self._refuse(msg, m.MAV_MISSION_DENIED, "the episode needs its target")

@@ -56,9 +56,11 @@ class EnvOperator:
 
     @property
     def hold(self) -> bool:
+        """Whether the HOLD mode is on (the policy set aside)."""
         return self.mode == HOLD
 
     def attach(self, env: Any) -> None:
+        """Act on ``env``'s current episode (called at every reset)."""
         core = env.unwrapped
         snapshot = core.snapshot()
         self._env, self._frame = core, LocalFrame(snapshot.ref_lat_deg, snapshot.ref_lon_deg)
@@ -96,16 +98,19 @@ class EnvOperator:
         self._edit(SetThreats(tuple(specs)), lambda v: v._replace(fence=tuple(shown)))
 
     def set_paused(self, paused: bool) -> None:
+        """Stop (True) or resume simulated time (the live pacing honours it)."""
         self._require_writable()
         self.paused = paused
 
     def set_mode(self, mode: int) -> None:
+        """Custom mode 0 POLICY or 1 HOLD; EditRefused for any other."""
         self._require_writable()
         if mode not in MODES:
             raise EditRefused(f"mode {mode}: 0 POLICY or 1 HOLD")
         self.mode = mode
 
     def request_restart(self) -> None:
+        """End this episode and start the next one (the live pacing raises EpisodeRestart)."""
         self._require_writable()
         self.restart_requested = True
 
