@@ -111,11 +111,12 @@ class Gcs:
             self.inbox.clear()
         raise AssertionError("no MISSION_ACK")
 
-    def command_int(self, command: int, lat: float = 0.0, lon: float = 0.0, p1: float = 0.0, p2: float = 0.0):
-        """Send a COMMAND_INT; returns its COMMAND_ACK (None: no answer within 1.5 s)."""
+    def command_int(self, command: int, lat: float = 0.0, lon: float = 0.0, p1: float = 0.0, p2: float = 0.0,
+                    timeout: float = 1.5):
+        """Send a COMMAND_INT; returns its COMMAND_ACK (None: no answer within ``timeout``)."""
         self.mav.command_int_send(1, 1, m.MAV_FRAME_GLOBAL, command, 0, 0, p1, p2, 0, 0,
                                   round(lat * 1e7), round(lon * 1e7), 0.0)
-        return self.recv("COMMAND_ACK", 1.5, where=lambda msg: msg.command == command)
+        return self.recv("COMMAND_ACK", timeout, where=lambda msg: msg.command == command)
 
 
 class Fly:

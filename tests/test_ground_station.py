@@ -206,8 +206,8 @@ def test_with_a_signing_key_unsigned_and_wrongly_signed_commands_change_nothing(
         answers = []
         for stranger in (Gcs(fly.port), Gcs(fly.port, key=bytes(32))):
             stranger.hello()  # read-only traffic is answered
-            answers.append(stranger.command_int(m.MAV_CMD_DO_REPOSITION, 40.01, 20.01))
-            answers.append(stranger.command_int(m.MAV_CMD_DO_PAUSE_CONTINUE, p1=1))
+            answers.append(stranger.command_int(m.MAV_CMD_DO_REPOSITION, 40.01, 20.01, timeout=0.7))
+            answers.append(stranger.command_int(m.MAV_CMD_DO_PAUSE_CONTINUE, p1=1, timeout=0.7))
             assert target_of(stranger) == target
         moved = signed.command_int(m.MAV_CMD_DO_REPOSITION, 40.01, 20.01)
         assert target_of(signed) == (deg_e7(40.01), deg_e7(20.01))
@@ -223,8 +223,8 @@ def test_without_a_key_a_command_from_another_address_changes_nothing():
         target = target_of(gcs)
         stranger = Gcs(fly.port, source_host="127.0.0.2")
         stranger.mav.heartbeat_send(m.MAV_TYPE_GCS, m.MAV_AUTOPILOT_INVALID, 0, 0, 0)
-        ack = stranger.command_int(m.MAV_CMD_DO_REPOSITION, 40.01, 20.01)
-        heard = stranger.recv("HEARTBEAT", 1.5)
+        ack = stranger.command_int(m.MAV_CMD_DO_REPOSITION, 40.01, 20.01, timeout=0.7)
+        heard = stranger.recv("HEARTBEAT", 1.2)  # the vehicle beats once a second
         assert target_of(gcs) == target
     assert ack is None and heard is None  # the stranger is not even answered
 
