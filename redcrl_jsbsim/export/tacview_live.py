@@ -56,11 +56,12 @@ def password_hash(password: str) -> str:
 
 
 class _Viewer:
-    __slots__ = ("sock", "inbox", "outbox", "ready", "joined")
+    __slots__ = ("sock", "inbox", "outbox", "ready", "joined", "blocked")
 
     def __init__(self, sock: socket.socket) -> None:
         self.sock, self.inbox, self.outbox = sock, bytearray(), bytearray()
         self.ready = self.joined = False  # past the handshake; sent the header and the state
+        self.blocked = False  # its socket was full: try again at the next poll only
 
 
 class TacviewServer:
@@ -183,10 +184,14 @@ class TacviewServer:
         viewer.outbox += data
 
     def _flush(self, viewer: _Viewer, poll: bool) -> None:
+        if viewer.blocked and not poll:
+            return
+        viewer.blocked = False
         while viewer.outbox:
             try:
                 sent = viewer.sock.send(viewer.outbox)
             except (BlockingIOError, InterruptedError):
+                viewer.blocked = True
                 return
             except OSError:
                 self._drop(viewer)
