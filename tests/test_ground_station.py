@@ -90,7 +90,16 @@ def test_reposition_and_fence_upload_retask_the_shipped_policy_and_the_recording
     assert replay.main([str(path), "--verify"]) == 0
 
 
-def test_a_fence_upload_adds_a_threat_that_the_observation_sees():
+def serve_while(link: MavlinkLink, operate) -> None:
+    """Run ``operate()`` (a ground station's side) in a thread while this thread services the link."""
+    worker = threading.Thread(target=operate)
+    worker.start()
+    while worker.is_alive():
+        link.service()
+        worker.join(0.01)
+
+
+def test_fence_and_mission_uploads_and_a_fence_clear_reach_the_observation_at_the_next_decision():
     env = env_for("lrgde_quick")
     _, reset_info = env.reset(seed=0)
     operator = EnvOperator()
@@ -100,28 +109,38 @@ def test_a_fence_upload_adds_a_threat_that_the_observation_sees():
     frame = LocalFrame(s.ref_lat_deg, s.ref_lon_deg)
     ahead = frame.to_latlon(s.uav_e_m + 3000.0 * math.sin(s.ownship.yaw_rad),
                             s.uav_n_m + 3000.0 * math.cos(s.ownship.yaw_rad))
+    goal = frame.to_latlon(-5000.0, 6000.0)
     fence = [(CIRCLE, t.lat_deg, t.lon_deg, t.cutoff_radius_m, t.influence_radius_m) for t in s.threats]
     acks: list = []
     gcs = Gcs(link.local_address()[1])
 
-    def operate() -> None:
+    def upload() -> None:
         gcs.hello()
         acks.append(gcs.upload(FENCE, fence + [(CIRCLE, *ahead, 600.0, 0.0)]))
+        acks.append(gcs.upload(MISSION, [(m.MAV_CMD_NAV_WAYPOINT, *goal, 0.0, 0.0)]))
 
-    worker = threading.Thread(target=operate)
-    worker.start()
+    def clear() -> None:
+        gcs.mav.mission_clear_all_send(1, 1, FENCE)
+        acks.append(gcs.recv("MISSION_ACK"))
+
     try:
-        while worker.is_alive():
-            link.service()
-            worker.join(0.01)
+        serve_while(link, upload)
+        obs, _, _, _, info = env.step(np.zeros(1, np.float32))
+        edited = env.unwrapped.snapshot()
+        serve_while(link, clear)
+        cleared = env.step(np.zeros(1, np.float32))[4]
+        left = env.unwrapped.snapshot().threats
     finally:
         link.close()
         gcs.close()
-    assert acks[0].type == m.MAV_MISSION_ACCEPTED
-    obs, _, _, _, info = env.step(np.zeros(1, np.float32))
-    env.close()
+        env.close()
+    assert [ack.type for ack in acks] == [m.MAV_MISSION_ACCEPTED] * 3
     assert reset_info["sectors"][1] != 2 and info["sectors"][1] == 2  # the front sector sees the new threat
     assert env.unwrapped.observation_scale.decode(obs).d_front_m == pytest.approx(3000.0, abs=60.0)  # 3 km ahead
+    assert len(edited.threats) == 3 and edited.threats[2].cutoff_radius_m == pytest.approx(600.0, abs=1e-3)
+    assert edited.threats[2].influence_radius_m > 600.0  # param2 0: the scenario's influence / cutoff ratio
+    assert (edited.target.e_m, edited.target.n_m) == pytest.approx((-5000.0, 6000.0), abs=0.02)
+    assert cleared["sectors"] == (-1, -1, -1) and left == ()
 
 
 def test_pause_stops_simulated_time_hold_circles_and_mission_start_begins_the_next_episode():
