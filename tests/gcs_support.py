@@ -128,7 +128,8 @@ class Fly:
                                      preexec_fn=preexec)
         self.lines: list[str] = []
         self._ready = threading.Event()
-        threading.Thread(target=self._read, daemon=True).start()
+        self._reader = threading.Thread(target=self._read, daemon=True)
+        self._reader.start()
         if not self._ready.wait(60):
             self.stop()
             raise AssertionError("redcrl-fly did not start:\n" + "".join(self.lines))
@@ -153,10 +154,12 @@ class Fly:
         if self.proc.poll() is None:
             self.proc.send_signal(sig or signal.SIGTERM)
         try:
-            return self.proc.wait(20)
+            code = self.proc.wait(20)
         except subprocess.TimeoutExpired:
             self.proc.kill()
-            return self.proc.wait()
+            code = self.proc.wait()
+        self._reader.join(5)  # every line it printed is in self.lines
+        return code
 
     def __enter__(self) -> Fly:
         return self

@@ -230,7 +230,9 @@ def test_with_a_signing_key_unsigned_and_wrongly_signed_commands_change_nothing(
             assert target_of(stranger) == target
         moved = signed.command_int(m.MAV_CMD_DO_REPOSITION, 40.01, 20.01)
         assert target_of(signed) == (deg_e7(40.01), deg_e7(20.01))
+        fly.stop()
     assert answers == [None] * 4
+    assert "MAVLink: 4 messages ignored" in fly.output()
     assert moved.result == m.MAV_RESULT_ACCEPTED
 
 
@@ -245,7 +247,9 @@ def test_without_a_key_a_command_from_another_address_changes_nothing():
         ack = stranger.command_int(m.MAV_CMD_DO_REPOSITION, 40.01, 20.01, timeout=0.7)
         heard = stranger.recv("HEARTBEAT", 1.2)  # the vehicle beats once a second
         assert target_of(gcs) == target
+        fly.stop()
     assert ack is None and heard is None  # the stranger is not even answered
+    assert "MAVLink: 2 messages ignored" in fly.output()  # its heartbeat and its command
 
 
 @pytest.mark.parametrize("sig, code", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])

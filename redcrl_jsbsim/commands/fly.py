@@ -74,8 +74,8 @@ def policy_arguments(args: argparse.Namespace) -> argparse.Namespace:
                               checkpoint=None if scripted else args.policy, device="cpu", seed=args.seed)
 
 
-def open_observers(args: argparse.Namespace, operator: Any, security: Any) -> tuple[list[Any], list[Any]]:
-    """(observers, services): the recorder, the MAVLink link, Tacview and the live pacing, in that order."""
+def open_observers(args: argparse.Namespace, operator: Any, security: Any) -> tuple[list[Any], Any]:
+    """(observers, the MAVLink link): the recorder, the link, Tacview and the live pacing, in that order."""
     from redcrl_jsbsim.export.live import LiveControl
     from redcrl_jsbsim.export.mavlink_link import MavlinkLink
     from redcrl_jsbsim.export.observers import EpisodeRecorder, MavlinkObserver, TacviewObserver
@@ -95,7 +95,7 @@ def open_observers(args: argparse.Namespace, operator: Any, security: Any) -> tu
         print("Tacview: {}:{}".format(*server.local_address()), flush=True)
     speed = None if args.fast else (args.speed or 1.0)
     observers.append(LiveControl(operator, services, speed))
-    return observers, services
+    return observers, link
 
 
 def fly(args: argparse.Namespace) -> int:
@@ -110,10 +110,11 @@ def fly(args: argparse.Namespace) -> int:
         check_output_dir(args.record, "--record")
     env = env_for(args.scenario, aircraft=args.aircraft)
     observers: list[Any] = []
+    link = None
     try:
         operator = EnvOperator()
         policy = OperatorPolicy(evaluate.make_policy(policy_arguments(args), env), operator)
-        observers, _ = open_observers(args, operator, security)
+        observers, link = open_observers(args, operator, security)
         episode = 0
         while args.episodes == 0 or episode < args.episodes:
             try:
@@ -129,6 +130,9 @@ def fly(args: argparse.Namespace) -> int:
         for observer in observers:
             observer.close()
         env.close()
+        if link is not None:
+            print(f"MAVLink: {link.ignored} messages ignored (other addresses, missing or bad signatures)",
+                  flush=True)
     return 0
 
 
