@@ -1,5 +1,5 @@
 """MAVProxy (the package index's, headless, driven through its standard input) against redcrl-fly: it lists the
-fence and the mission, and `guided LAT LON ALT` retasks the UAV."""
+fence and the mission, pauses (`long DO_PAUSE_CONTINUE 0`), and `guided LAT LON ALT` retasks the UAV."""
 
 from __future__ import annotations
 
@@ -59,6 +59,7 @@ def test_mavproxy_lists_the_fence_and_the_mission_and_guided_retasks_the_uav(tmp
             assert mavproxy.wait_for("online system 1"), mavproxy.text()
             assert mavproxy.run("fence list", "Saved 2 fence items"), mavproxy.text()
             assert mavproxy.run("wp list", "Saved 1 waypoints"), mavproxy.text()
+            assert mavproxy.run("long DO_PAUSE_CONTINUE 0", "DO_PAUSE_CONTINUE: ACCEPTED"), mavproxy.text()
             assert mavproxy.run("guided 40.01 20.01 0", "DO_REPOSITION: ACCEPTED"), mavproxy.text()
         finally:
             mavproxy.close()

@@ -17,7 +17,7 @@ from redcrl_jsbsim.env.options import action_value, check_reset_options
 from redcrl_jsbsim.env.reward import EventInputs, PotentialScale, RewardModel, closeness, potential
 from redcrl_jsbsim.env.sensing import FRONT, LEFT, RIGHT, Sensor, SensorReading, relative_bearing
 from redcrl_jsbsim.env.sensor_errors import Sensed, SensorErrorModel
-from redcrl_jsbsim.env.snapshot import SnapshotBuilder, WorldSnapshot
+from redcrl_jsbsim.env.snapshot import WorldSnapshot
 from redcrl_jsbsim.env.termination import Termination, first_threat_hit, outcome_of
 from redcrl_jsbsim.env.weather import draw_atmosphere
 from redcrl_jsbsim.errors import ConfigError
