@@ -58,8 +58,10 @@ def test_two_viewers_one_late_receive_a_valid_acmi_stream_from_a_live_run():
         first = read_for(early, 1.0)
         late, _ = connect(fly.tacview_port)
         both = [first + read_for(early, 1.5), read_for(late, 1.5)]
-        early.close()
+        early.close()  # a viewer that leaves: the run and the other viewer go on
+        after = read_for(late, 1.0)
         late.close()
+        assert fly.proc.poll() is None
     assert hello.startswith(MAGIC) and hello.endswith(b"\n\0")
     streams = [read_acmi(complete_lines(data)) for data in both]
     for acmi in streams:
@@ -69,6 +71,7 @@ def test_two_viewers_one_late_receive_a_valid_acmi_stream_from_a_live_run():
         assert len(acmi.frame_times) > 20 and acmi.frame_times == sorted(acmi.frame_times)
         assert acmi.globals["ReferenceLatitude"] == "40.0000000"
     assert streams[1].frame_times[0] > streams[0].frame_times[0] + 0.5  # joined late: the state of then
+    assert b"\n#" in after
 
 
 def test_the_password_is_checked():

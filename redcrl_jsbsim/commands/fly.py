@@ -21,11 +21,9 @@ import sys
 from typing import Any
 
 from redcrl_jsbsim.cli import add_version, non_negative_int, positive_float, process_entry, seed
-from redcrl_jsbsim.commands import evaluate
 from redcrl_jsbsim.commands.live_options import (add_security_arguments, add_tacview_arguments,
                                                  check_tacview_arguments, link_security, open_tacview)
 from redcrl_jsbsim.errors import ConfigError
-from redcrl_jsbsim.runner.rollout import EpisodeStart, env_for, run_episode
 from redcrl_jsbsim.validate import check_output_dir
 
 SCRIPTED = ("scripted", "pursuit")
@@ -99,7 +97,10 @@ def open_observers(args: argparse.Namespace, operator: Any, security: Any) -> tu
 
 
 def fly(args: argparse.Namespace) -> int:
+    # the heavy imports (torch, JSBSim) come after the signal handlers are in place
+    from redcrl_jsbsim.commands import evaluate
     from redcrl_jsbsim.export.live import EpisodeRestart, OperatorPolicy
+    from redcrl_jsbsim.runner.rollout import EpisodeStart, env_for, run_episode
     from redcrl_jsbsim.export.mavlink_transport import parse_endpoint
     from redcrl_jsbsim.export.operator_link import EnvOperator
 
