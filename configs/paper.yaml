@@ -9,7 +9,7 @@ hidden: [256, 256, 256, 256]
 lstm_hidden: 128
 actor_lstm_layers: 4       # the authors' Bi-LSTM over the relative observations has 4 layers in the actor and the
 critic_lstm_layers: 4      # critics; their separate 2-layer LSTM over the action history is not built here: this
-                           # project's BLPN feeds the previous action into the same Bi-LSTM (README, "differs")
+                           # project's BLPN feeds the previous action into the same Bi-LSTM (docs/paper-differences.md)
 o1_hidden: 128             # not given by the authors
 lr_actor: 1.0e-5
 lr_critic: 1.0e-4

@@ -6,7 +6,7 @@ Importing the package registers the Gymnasium environment ``redcrl_jsbsim/LRGDE-
 
 from __future__ import annotations
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 ENV_ID = "redcrl_jsbsim/LRGDE-v0"
 
 

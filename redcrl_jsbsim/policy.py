@@ -28,6 +28,7 @@ import torch
 from redcrl_jsbsim.agent.agent import Agent, resolve_device
 from redcrl_jsbsim.agent.checkpoint import POLICY_FORMAT, load_checkpoint, write_checkpoint
 from redcrl_jsbsim.atomic import write_atomically
+from redcrl_jsbsim.cli import add_version
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.validate import check_output_file
 from redcrl_jsbsim.scenario import load_scenario
@@ -82,7 +83,8 @@ def load_policy(path: str | Path, device: str | torch.device = "cpu") -> Agent:
     return Agent.from_checkpoint(path, device)
 
 
-def main(argv: list[str] | None = None) -> int:
+def build_parser() -> argparse.ArgumentParser:
+    """The arguments of ``python -m redcrl_jsbsim.policy``."""
     parser = argparse.ArgumentParser(prog="python -m redcrl_jsbsim.policy",
                                      description="Export a trained run's policy as a small weights-only file.")
     parser.add_argument("checkpoint", help="a run directory, RUN_DIR/ckpt, a checkpoint .pt file or a policy file")
@@ -90,7 +92,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--for-scenario", metavar="SCENARIO",
                         help="the scenario the policy is shipped for, when not the one it was trained on "
                              "(the card keeps that one as trained_on), e.g. lrgde_default")
-    args = parser.parse_args(argv)
+    return add_version(parser)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
     try:
         check_output_file(args.out, "out")
         card = export_policy(args.checkpoint, args.out, args.for_scenario)

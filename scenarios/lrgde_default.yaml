@@ -50,7 +50,7 @@ curriculum:                      # ADT over R_det: from r_det_max_m down to miss
   r_det_max_m: 10000
   n_stages: 5
 
-# The project's reward, measured to train (README, Results); the paper's is in lrgde_paper.yaml.
+# The project's reward, measured to train (docs/defaults.md); the paper's is in lrgde_paper.yaml.
 reward:
   gamma: 1.0                     # undiscounted shaping: with an agent gamma < 1 it also pays (1 - gamma) Phi a step [0.9]
   basic: {success: 10.0, takeover: -1.0, failure: -10.0}   # a crash costs what a success pays [-1]

@@ -1,6 +1,6 @@
 # lrgde_quick without threats: a learning sanity check. Flying to the target is all
 # there is to learn, so an agent that cannot learn this within a few minutes has a
-# problem that threats would only hide (README, Results: exploration through the
+# problem that threats would only hide (docs/defaults.md: exploration through the
 # autopilot). The undiscounted shaping (gamma 1) with a strong azimuth weight pays
 # for pointing at the target every step.
 base: lrgde_quick.yaml

@@ -43,7 +43,7 @@ sensor:
 mission:
   r_det_m: 1000
 
-curriculum:                      # ADT 2000 -> 1000 m: both threats stay in play at every stage (README, Results)
+curriculum:                      # ADT 2000 -> 1000 m: both threats stay in play at every stage (docs/defaults.md)
   r_det_max_m: 2000
   n_stages: 2
 

@@ -1,7 +1,7 @@
 """Every hyper-parameter of an agent and its training loop, in one documented dataclass.
 
 The defaults are the project's CPU-sized REDCRL (measured on a 2-core machine,
-see ``bench/agent.py`` and README); the presets in :mod:`redcrl_jsbsim.agent.presets`
+see ``bench/agent.py`` and docs/benchmarks.md); the presets in :mod:`redcrl_jsbsim.agent.presets`
 override the fields that make each baseline, and ``configs/paper.yaml`` holds the
 authors' reference values. YAML/JSON config files and CLI flags are applied with
 :func:`apply_overrides`, which rejects unknown fields and wrong types with a
@@ -70,7 +70,7 @@ class AgentConfig:
     (gamma Phi(s') - Phi(s) telescopes only under the same gamma) [0.9]."""
     n_step: int = 10
     """Steps summed into each TD target's reward before bootstrapping (1 = TD3 as published) [1]. 10 (1 s):
-    a crash's cost reaches the decisions that could have avoided it ten times faster (README, Results)."""
+    a crash's cost reaches the decisions that could have avoided it ten times faster (docs/defaults.md)."""
     tau: float = 0.01
     """Soft target update rate."""
     lr_actor: float = 3e-4
@@ -92,19 +92,21 @@ class AgentConfig:
     grad_clip_value: float = 0.0
     """Clip every gradient element to +-this before the norm clip (``clip_grad_value_``); 0 disables [100]."""
     batch_size: int = 64
-    """Transitions per update [512]. 64: a BLPN update takes ~14 ms at 64 and ~18 ms at 128 on this CPU."""
+    """Transitions per update [512]; at most ``buffer_size``. 64: a BLPN update takes ~14 ms at 64 and ~18 ms at
+    128 on this CPU."""
 
     # --- replay ---------------------------------------------------------------------
     replay: ReplayKind = "mfte"
     """uniform, prioritized (|TD| priorities, PER) or mfte (learning value + diversity + intrinsic value)."""
     buffer_size: int = 100_000
-    """Transitions kept in the replay buffer."""
+    """Transitions kept in the replay buffer; at most what fits in half of the machine's memory at
+    ``REPLAY_BYTES_PER_STEP`` (256) bytes a step."""
     alpha: float = 0.3
     """Priority exponent of P(i) = p_i^alpha / sum p^alpha."""
     beta0: float = 1.0
     """Initial importance-sampling exponent, annealed to 1 [0.1]. 1: the sampling bias is corrected from the
     first update. At an update every 4 steps the authors' 0.1 reaches 1 only after ~60 episodes, and until
-    then MFTE's skew steered REDCRL into long orbits (README, Results)."""
+    then MFTE's skew steered REDCRL into long orbits (docs/defaults.md)."""
     beta_increment: float = 1e-4
     """Added to beta after each sample() call."""
     mfte_weights: tuple[float, float, float] = (1 / 3, 1 / 3, 1 / 3)
@@ -119,11 +121,11 @@ class AgentConfig:
     mfte_lambda_mode: LambdaMode = "constant"
     """constant: lambda = ``mfte_lambda`` throughout (the authors' code); stage: lambda follows the ADT stage, the
     paper's "curriculum factor that indicates the learning stages": mfte_lambda + f(g_i) (mfte_lambda_final -
-    mfte_lambda), f(g_i) the stage difficulty (0 first, 1 last; 1 without a curriculum). README, Agents."""
+    mfte_lambda), f(g_i) the stage difficulty (0 first, 1 last; 1 without a curriculum). docs/guide/agents.md."""
     mfte_lambda_final: float = 2.0
     """lambda at the last ADT stage with ``mfte_lambda_mode: stage``. 2: in REDCRL checkpoints on lrgde_quick
     crash steps (|TD| ~ 1..5, median of all ~ 0.2) are then drawn at 0.89..0.95x the uniform rate, against
-    0.75..0.87x at 0.5 (README, Agents, "AMFER at a stage switch")."""
+    0.75..0.87x at 0.5 (docs/guide/agents.md, "AMFER at a stage switch")."""
     rescore_every: int = 1000
     """Updates between re-scoring every stored transition's TD error (MFTE); 0 disables."""
 
@@ -137,7 +139,7 @@ class AgentConfig:
     stage_switch: StageSwitchKind = "keep"
     """What happens to stored successes farther from the target than the new R_det after an ADT switch: keep
     (the paper), relabel (no longer terminal, success bonus removed: they bootstrap) or retire (no longer
-    sampled, with the n_step - 1 steps whose returns reach them). agent/replay/stage_switch.py; README, Agents."""
+    sampled, with the n_step - 1 steps whose returns reach them). agent/replay/stage_switch.py; docs/guide/agents.md."""
 
     # --- exploration ----------------------------------------------------------------
     noise: NoiseKind = "adaptive_ou"
@@ -261,8 +263,25 @@ FLOAT_RANGES: dict[str, tuple[float, float, bool]] = {
     "noise_sigma_min": (0.0, 10.0, False), "ou_theta": (0.0, 1.0, False), "mfte_k1": (0.0, 1e3, False),
     "mfte_k2": (0.0, 1e3, False), "mfte_lambda": (0.0, 1e3, False), "mfte_lambda_final": (0.0, 1e3, False),
 }
+#: Fields whose rule is not a plain range: the text their error message gives as expected.
+RULES: dict[str, str] = {
+    "hidden": "1..16 layer widths 1..8192", "n_critics": "1 or 2",
+    "mfte_weights": "three weights 0..1000 with a positive sum",
+}
 REPLAY_BYTES_PER_STEP = 256
 """Generous estimate of the replay's memory per stored step (observation, action, flags, priority trees)."""
+
+
+def range_text(name: str) -> str:
+    """The values ``validate`` accepts for field ``name``, as the reference prints them ("" when any value of
+    its type is accepted)."""
+    if name in INT_RANGES:
+        low, high = INT_RANGES[name]
+        return f"{low}..{high}"
+    if name in FLOAT_RANGES:
+        low, high, open_low = FLOAT_RANGES[name]
+        return f"{'(' if open_low else '['}{low:g}, {high:g}]"
+    return RULES.get(name, "")
 
 
 def physical_memory_bytes() -> int:
@@ -277,17 +296,17 @@ def validate(config: AgentConfig, source: str | Path | None = None) -> None:
     """Ranges and combinations that would otherwise fail deep inside torch or the loop."""
     for name, (low, high) in INT_RANGES.items():
         if not low <= getattr(config, name) <= high:
-            raise ConfigError(source, name, f"an integer {low}..{high}, got {getattr(config, name)}")
+            raise ConfigError(source, name, f"an integer {range_text(name)}, got {getattr(config, name)}")
     for name, (low, high, open_low) in FLOAT_RANGES.items():
         value = getattr(config, name)
         if value is not None and not (low < value <= high if open_low else low <= value <= high):
-            raise ConfigError(source, name, f"a number in {'(' if open_low else '['}{low:g}, {high:g}], got {value}")
+            raise ConfigError(source, name, f"a number in {range_text(name)}, got {value}")
     if not 1 <= len(config.hidden) <= 16 or any(not 1 <= h <= 8192 for h in config.hidden):
-        raise ConfigError(source, "hidden", f"1..16 layer widths 1..8192, got {list(config.hidden)}")
+        raise ConfigError(source, "hidden", f"{RULES['hidden']}, got {list(config.hidden)}")
     if config.n_critics not in (1, 2):
-        raise ConfigError(source, "n_critics", f"1 or 2, got {config.n_critics}")
+        raise ConfigError(source, "n_critics", f"{RULES['n_critics']}, got {config.n_critics}")
     if any(not 0 <= w <= 1e3 for w in config.mfte_weights) or sum(config.mfte_weights) <= 0:
-        raise ConfigError(source, "mfte_weights", f"three weights 0..1000 with a positive sum, got {list(config.mfte_weights)}")
+        raise ConfigError(source, "mfte_weights", f"{RULES['mfte_weights']}, got {list(config.mfte_weights)}")
     if config.batch_size > config.buffer_size:
         raise ConfigError(source, "batch_size", f"at most buffer_size ({config.buffer_size}), got {config.batch_size}")
     memory = physical_memory_bytes()

@@ -60,7 +60,8 @@ def build_parser() -> argparse.ArgumentParser:
                         help="test each checkpoint on N episodes for Table 3 (default: 0)")
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
                         help="hyper-parameter override for every run (repeatable)")
-    parser.add_argument("--device", choices=("auto", "cpu", "cuda"), default="cpu")
+    parser.add_argument("--device", choices=("auto", "cpu", "cuda"), default="cpu",
+                        help="passed on to every run's train.py --device (default: %(default)s)")
     parser.add_argument("--runs-on", choices=("local", "ray"), default="local",
                         help="where the runs execute: processes on this machine (default) or Ray tasks of 1 + "
                              "--workers CPUs each (their workers: processes on the same node), on a local Ray or "

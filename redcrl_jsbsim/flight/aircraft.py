@@ -36,10 +36,10 @@ class _Strict(BaseModel):
 class Envelope(_Strict):
     """Where the aircraft trims at the reset and may fly; outside it the core reports OUT_OF_ENVELOPE."""
 
-    alt_min_m: Real
-    alt_max_m: Real
-    tas_min_mps: Real = Field(gt=0)
-    tas_max_mps: Real = Field(gt=0)
+    alt_min_m: Real = Field(description="lowest altitude the aircraft may fly, metres")
+    alt_max_m: Real = Field(description="highest altitude the aircraft may fly, metres")
+    tas_min_mps: Real = Field(gt=0, description="lowest true airspeed, m/s")
+    tas_max_mps: Real = Field(gt=0, description="highest true airspeed, m/s")
 
     @model_validator(mode="after")
     def _ordered(self) -> "Envelope":
@@ -54,7 +54,7 @@ class Limits(_Strict):
     """Hard limits of the autopilot: command clip, roll rate, g and angle-of-attack protection."""
 
     nz_max_g: Real = Field(gt=0, description="bound of the steering load factor command |n_z|")
-    roll_rate_max_dps: Real = Field(gt=0)
+    roll_rate_max_dps: Real = Field(gt=0, description="bound of the commanded roll rate, degrees per second")
     n_max_g: Real = Field(gt=1, description="largest normal load factor the autopilot commands")
     n_min_g: Real = Field(lt=1, description="smallest normal load factor the autopilot commands")
     alpha_protect_deg: Real = Field(description="angle of attack where the load-factor command starts to be cut")
@@ -103,19 +103,19 @@ class AutopilotGains(_Strict):
 class InitialDefaults(_Strict):
     """Default initial conditions (the ones a bare ``reset()`` uses)."""
 
-    lat_deg: Real = Field(ge=-90, le=90)
-    lon_deg: Real = Field(ge=-180, le=180)
-    alt_m: Real
-    tas_mps: Real = Field(gt=0)
-    heading_deg: Real
+    lat_deg: Real = Field(ge=-90, le=90, description="latitude, degrees")
+    lon_deg: Real = Field(ge=-180, le=180, description="longitude, degrees")
+    alt_m: Real = Field(description="altitude, metres (inside the envelope)")
+    tas_mps: Real = Field(gt=0, description="true airspeed, m/s (inside the envelope)")
+    heading_deg: Real = Field(description="true heading, degrees clockwise from north")
 
 
 class AircraftSpec(_Strict):
     """One supported aircraft (see module docstring)."""
 
-    name: str
+    name: str = Field(description="aircraft name; defaults to the file's name")
     model: str = Field(description="JSBSim model name: aircraft/models/<model>/ first, then the bundled models")
-    description: str = ""
+    description: str = Field("", description="free text describing the aircraft")
     retract_gear: Annotated[bool, Strict()] = Field(True, description="raise the gear before trimming (harmless on fixed gear)")
     settle_s: Real = Field(gt=0, description="time after a step command from which the turn counts as settled")
     envelope: Envelope

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from redcrl_jsbsim.cli import add_version
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.flight.aircraft import available_aircraft
 from redcrl_jsbsim.flight.core import FlightCore
@@ -39,11 +40,17 @@ def demo(aircraft: str, out: Path) -> Path:
     return path
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description="Short demo flight of the n_z autopilot.")
+def build_parser() -> argparse.ArgumentParser:
+    """The arguments of ``python -m redcrl_jsbsim.flight.demo``."""
+    parser = argparse.ArgumentParser(prog="python -m redcrl_jsbsim.flight.demo",
+                                     description="Short demo flight of the n_z autopilot.")
     parser.add_argument("--aircraft", default="f16", help=f"one of: {', '.join(available_aircraft())}")
     parser.add_argument("--out", type=Path, default=Path("out/flight_demo.png"), help="PNG to write")
-    args = parser.parse_args(argv)
+    return add_version(parser)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
     try:
         demo(args.aircraft, args.out)
     except ConfigError as exc:

@@ -15,7 +15,7 @@ from redcrl_jsbsim.validate import Real
 
 
 def _scalar_to_pair(value: Any) -> Any:
-    """Let ``x`` stand for the fixed range ``[x, x]``."""
+    """One number x is the fixed range [x, x]."""
     if isinstance(value, (int, float)) and not isinstance(value, bool):
         return (value, value)
     return value

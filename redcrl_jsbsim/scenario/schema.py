@@ -30,73 +30,102 @@ class Reference(Strict):
     """Origin of the local east-north-up frame (the centre of the mission zone)."""
 
     lat_deg: Real = Field(ge=-80, le=80)
+    """Latitude of the zone centre, degrees."""
     lon_deg: Real = Field(ge=-180, le=180)
+    """Longitude of the zone centre, degrees."""
 
 
 class Timing(Strict):
     physics_hz: Real = Field(120.0, gt=0, le=1000)
     """JSBSim steps per second; at most 1000 (an episode's cost grows with it)."""
     decision_period_s: Real = Field(0.1, gt=0, le=10)
+    """Seconds between two agent decisions (one action each); the physics steps run in between."""
     time_limit_s: Real = Field(gt=0, le=7200)
+    """Simulated seconds after which the episode is truncated (reason ``time_limit``)."""
 
 
 class Zone(Strict):
     """Rectangle centred on the reference point; leaving it or the altitude band ends the episode."""
 
     size_m: tuple[Distance, Distance]
+    """East-west and north-south side of the zone, metres."""
     alt_min_m: Real = Field(ge=0, le=100_000)
+    """Lowest altitude of the band, metres above sea level; below it the episode ends (``altitude``)."""
     alt_max_m: Real = Field(gt=0, le=100_000)
+    """Highest altitude of the band, metres; above it the episode ends (``altitude``)."""
 
 
 class Rect(Strict):
     center_m: Point
+    """Centre of the rectangle, east and north metres from the reference point."""
     size_m: tuple[Annotated[Real, Field(ge=0, le=MAX_DISTANCE_M)], Annotated[Real, Field(ge=0, le=MAX_DISTANCE_M)]]
+    """East-west and north-south side of the rectangle, metres (0: a point)."""
 
 
 class Uav(Strict):
     launch_area: Rect
+    """Rectangle the UAV starts in, drawn uniformly at every reset."""
     altitude_m: PositiveRange
+    """Initial altitude, metres; the autopilot holds it."""
     tas_mps: range_of(gt=0, le=MAX_SPEED_MPS)
+    """Initial true airspeed, m/s; the autopilot holds it (inside the aircraft envelope)."""
     heading_offset_deg: range_of(ge=-180, le=180) = (0.0, 0.0)
     """Initial heading relative to the bearing of the target's start."""
 
 
 class Stationary(Strict):
     kind: Literal["stationary"]
+    """Selects this motion: does not move."""
 
 
 class ConstantVelocity(Strict):
     kind: Literal["constant_velocity"]
+    """Selects this motion: a straight line at constant speed."""
     speed_mps: SpeedRange
+    """Ground speed, m/s."""
     heading_deg: AngleRange
+    """Course, degrees clockwise from north."""
 
 
 class Waypoints(Strict):
     """Absolute route (ENU metres) driven after the start point."""
 
     kind: Literal["waypoints"]
+    """Selects this motion: drive a route of absolute waypoints."""
     speed_mps: SpeedRange
+    """Ground speed, m/s."""
     waypoints_m: list[Point] = Field(min_length=1, max_length=1000)
+    """The route, east and north metres from the reference point, driven after the start point."""
     at_end: Literal["stop", "loop", "reverse"] = "loop"
+    """At the last waypoint: stop, loop back to the first, or drive the route in reverse."""
 
 
 class RandomHeading(Strict):
     """Constant speed; every ``change_interval_s`` the heading changes by U(-max, max)."""
 
     kind: Literal["random_heading"]
+    """Selects this motion: constant speed with random heading changes."""
     speed_mps: SpeedRange
+    """Ground speed, m/s."""
     heading_deg: AngleRange
+    """Initial course, degrees clockwise from north."""
     change_interval_s: Real = Field(ge=0.01, le=1e6)
+    """Seconds between two heading changes."""
     max_change_deg: Real = Field(gt=0, le=180)
+    """Largest heading change, degrees (drawn from U(-max, max))."""
 
 
 class Patrol(Strict):
     """Loop through waypoints given as offsets from the drawn start, turned by ``rotation_deg``."""
 
     kind: Literal["patrol"]
+    """Selects this motion: loop through waypoints around the drawn start."""
     speed_mps: SpeedRange
+    """Ground speed, m/s."""
     offsets_m: list[Point] = Field(min_length=1, max_length=1000)
+    """Waypoints as east and north offsets from the drawn start, metres."""
     rotation_deg: AngleRange = (0.0, 360.0)
+    """Rotation applied to the offsets, degrees, drawn per episode."""
 
 
 TargetMotion = Annotated[
@@ -107,7 +136,9 @@ ThreatMotion = Annotated[Union[Stationary, ConstantVelocity, Patrol], Field(disc
 
 class Target(Strict):
     start_m: Point
+    """Where the target starts, east and north metres from the reference point."""
     motion: TargetMotion = Stationary(kind="stationary")
+    """How the target moves, selected by ``kind``."""
 
 
 class Threats(Strict):
@@ -118,19 +149,28 @@ class Threats(Strict):
     """
 
     count: Int = Field(ge=0, le=MAX_THREATS)
+    """Number of threats (a reset option ``n_threats`` or ``--n-threats`` overrides it)."""
     along_fraction: FractionRange
+    """Fraction s of the way from the UAV to the target at which a threat is drawn."""
     lateral_offset_m: range_of(ge=-1e6, le=1e6)
+    """Offset o from the UAV-target line, metres, positive to the left."""
     influence_radius_m: PositiveRange
+    """Radius within which a threat lowers the potential and is avoided, metres."""
     cutoff_radius_m: PositiveRange
+    """Radius whose entry ends the episode (reason ``threat``), metres; at most the influence radius."""
     motion: ThreatMotion = Stationary(kind="stationary")
+    """How each threat moves, selected by ``kind``."""
 
 
 class Sensor(Strict):
     """Front-hemisphere sensor: sectors left [-az, -f), front [-f, f], right (f, az]."""
 
     range_m: Distance
+    """Detection range of threats, metres; threat distances are normalised by it."""
     azimuth_deg: Real = Field(90.0, gt=0, le=90)
+    """Half-width of the field of view, degrees (90: the front hemisphere)."""
     front_half_width_deg: Real = Field(30.0, gt=0, lt=90)
+    """Half-width of the front sector, degrees; the side sectors take the rest of the azimuth."""
     errors: SensorErrors = SensorErrors()
     """Navigation error, detection probability, range / bearing noise, target datalink (default: none)."""
 
@@ -147,22 +187,31 @@ class Curriculum(Strict):
     """
 
     r_det_min_m: Distance
+    """Hardest (last) stage R_det, metres; defaults to ``mission.r_det_m``."""
     r_det_max_m: Distance
+    """Easiest (first) stage R_det, metres."""
     n_stages: Int = Field(ge=1, le=100)
+    """Number of ADT stages from r_det_max_m down to r_det_min_m."""
 
 
 class BasicReward(Strict):
     success: Weight = 10.0
+    """Reward when the episode ends in success."""
     takeover: Weight = -1.0
+    """Reward when the episode ends in a takeover (left the zone or altitude band, diverged)."""
     failure: Weight = -1.0
+    """Reward when the episode ends inside a threat cutoff radius."""
 
 
 class PotentialWeights(Strict):
     """Weights of Phi_d, Phi_psi and Phi_thr, and the range over which Phi_thr's f_norm runs."""
 
     distance: Weight = 1.0
+    """Weight of the distance potential Phi_d."""
     azimuth: Weight = 1.0
+    """Weight of the line-of-sight azimuth potential Phi_psi."""
     threat: Weight = 1.0
+    """Weight of the threat potential Phi_thr (one term per sector)."""
     threat_range: Literal["sensor", "influence"] = "sensor"
     """sensor: f_norm(d) over [0, sensor range], every sensed threat lowers Phi; influence: over the threat's
     [cutoff, influence] radii, so Phi_thr is 0 outside the influence radius and -1/2 at the cutoff."""
@@ -172,17 +221,24 @@ class EventRewards(Strict):
     """Immediate reward r_j of the six events (paper Table 1)."""
 
     los_lock_in: Weight = 1.0
+    """Event 1: the target comes inside the sensor azimuth (LOS lock-in)."""
     approach: Weight = 1.0
+    """Event 2: the LOS closure rate turns positive."""
     front_threat_gone: Weight = 1.0
+    """Event 3: a threat leaves the front sector (see ``front_gone_on``)."""
     fewer_threats: Weight = 1.0
+    """Event 4: the count of counted threats drops."""
     los_unlock: Weight = -1.0
+    """Event 5: the target leaves the sensor azimuth."""
     new_threat: Weight = -1.0
+    """Event 6: a threat not counted before is counted now."""
 
 
 class Reward(Strict):
     gamma: Real = Field(0.9, gt=0, le=1)
     """Discount used in the shaping term; set it to the agent's gamma to keep the optimal policy."""
     basic: BasicReward = BasicReward()
+    """Terminal rewards by outcome."""
     potential: PotentialWeights = PotentialWeights()
     events: EventRewards = EventRewards()
     event_decay: Real = Field(1.0, gt=0, le=1e3)
@@ -206,19 +262,27 @@ them) they stay out of the hash, so checkpoints and policy cards from before sti
 
 class Scenario(Strict):
     name: Annotated[Text, Field(min_length=1, max_length=200)]
+    """Name of the scenario (run directories and reports use it)."""
     description: Text = ""
+    """Free text describing the scenario."""
     aircraft: Annotated[str, StrictType(), Field(pattern=r"^[A-Za-z0-9_.-]{1,100}$")] = "f16"
     """A name in aircraft/ (letters, digits, ``_ . -``; no path)."""
     reference: Reference
+    """Origin of the local frame."""
     timing: Timing
+    """Physics rate, decision period and time limit."""
     zone: Zone
     uav: Uav
+    """Where and how the UAV starts."""
     target: Target
+    """The target: its start and motion."""
     threats: Threats
     sensor: Sensor
     mission: Mission
+    """The success radius."""
     curriculum: Curriculum
     reward: Reward = Reward()
+    """Reward weights and readings (default: the paper reward)."""
     atmosphere: Atmosphere = Atmosphere()
     """Steady wind, gusts and turbulence (default: still air)."""
     _source: Path | None = PrivateAttr(None)
