@@ -15,6 +15,9 @@ theme:
     - scheme: default
       primary: indigo
 
+extra_css:
+  - stylesheets/extra.css
+
 hooks:
   - docgen/hook.py
 

@@ -9,13 +9,15 @@ from __future__ import annotations
 
 import os
 import re
+import sys
 from pathlib import Path
 
 from mkdocs.structure.files import File, Files
 
-from docgen.pages import PAGES
-
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))  # MkDocs loads a hook by its path: import docgen and this checkout's package
+
+from docgen.pages import PAGES  # noqa: E402
 
 COPIED = {"index.md": "README.md", "changelog.md": "CHANGELOG.md", "policy-cards.md": "policies/README.md"}
 """Site page -> the file of the repository it is made from."""
