@@ -42,6 +42,22 @@ def copied_page(source: str) -> str:
     return _LINK.sub(lambda m: m.group(1) + site_link(m.group(2), source), text)
 
 
+_ROLE = re.compile(r":(?:mod|class|func|meth|attr|data|exc):<code>(~?)([\w.]+)</code>")
+
+
+def _reference(match: re.Match) -> str:
+    """A Sphinx role of a docstring (``:class:`~a.b.C```, rendered as text) as a cross-reference to the object,
+    resolved by mkdocs-autorefs (``optional``: a name outside the API pages stays plain code)."""
+    short, target = match.group(1), match.group(2)
+    title = target.rsplit(".", 1)[-1] if short else target
+    return f'<autoref identifier="{target}" optional><code>{title}</code></autoref>'
+
+
+def on_page_content(html: str, page, config, files) -> str:
+    """Docstrings use Sphinx roles; mkdocstrings renders them as text: turn them into links."""
+    return _ROLE.sub(_reference, html)
+
+
 def on_files(files: Files, config) -> Files:
     """Add every generated and copied page."""
     for path, make in PAGES.items():

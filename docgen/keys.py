@@ -59,21 +59,30 @@ def _number(value: Any) -> str:
     return f"{value:g}" if isinstance(value, float) else str(value)
 
 
-def bounds(metadata: list[Any]) -> list[str]:
-    """Bounds in ``metadata`` (annotated_types constraints, nested FieldInfo) as ``>= 0``-style texts."""
-    out = []
+def _bound_values(metadata: list[Any]) -> dict[str, list[Any]]:
+    """Every bound in ``metadata`` (annotated_types constraints, nested FieldInfo) by its sign."""
+    found: dict[str, list[Any]] = {}
     for item in metadata:
         if isinstance(item, FieldInfo):
-            out += bounds(item.metadata)
+            for sign, values in _bound_values(item.metadata).items():
+                found.setdefault(sign, []).extend(values)
         for kind, attr, sign in _BOUNDS:
             if isinstance(item, kind):
-                out.append(f"{sign} {_number(getattr(item, attr))}")
-    return out
+                found.setdefault(sign, []).append(getattr(item, attr))
+    return found
+
+
+def bounds(metadata: list[Any]) -> list[str]:
+    """The bounds in ``metadata`` as ``>= 0``-style texts; of two bounds of one sign (a type's and a field's)
+    the tighter one."""
+    tighter = {">=": max, ">": max, "length >=": max}
+    return [f"{sign} {_number(tighter.get(sign, min)(values))}" for sign, values in _bound_values(metadata).items()]
 
 
 def _validator_notes(metadata: list[Any]) -> list[str]:
-    """What a BeforeValidator or AfterValidator adds, from the first line of its function's docstring."""
-    notes = []
+    """A text pattern, and what a BeforeValidator or AfterValidator adds (the first line of its function's
+    docstring)."""
+    notes = [f"pattern `{item.pattern}`" for item in metadata if isinstance(getattr(item, "pattern", None), str)]
     for item in metadata:
         if isinstance(item, (BeforeValidator, AfterValidator)) and item.func.__doc__:
             notes.append(item.func.__doc__.strip().splitlines()[0].rstrip("."))

@@ -56,11 +56,14 @@ def agent_keys() -> list[Key]:
 
 
 def _page(title: str, intro: str, body: str) -> str:
-    return f"# {title}\n\n{intro.strip()}\n\n{body}"
+    """A reference page; its tables take the width of the table of contents too."""
+    return f"---\nhide:\n  - toc\n---\n\n# {title}\n\n{intro.strip()}\n\n{body}"
 
 
 _GENERATED = ("*Generated from the code at every `mkdocs build` (`docgen/`); edit the docstrings and "
               "`Field(description=...)`s there, not this page.*")
+_GENERATED_CLI = ("*Generated from the code at every `mkdocs build` (`docgen/`); edit the parsers' help texts, "
+                  "not this page.*")
 
 
 def scenario_page() -> str:
@@ -112,7 +115,7 @@ def cli_page() -> str:
 Every flag of every command, read from its argparse parser (a module of the package with a `build_parser()`).
 Bad values exit with status 2 and one line naming the flag.
 
-{_GENERATED}
+{_GENERATED_CLI}
 """, "\n\n".join(sections) + "\n")
 
 
