@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import ast
 import dataclasses
 import re
 from collections.abc import Callable, Iterable
@@ -130,12 +131,23 @@ def _modules(folder: Path, recursive: bool) -> list[str]:
     return [".".join(p.relative_to(root).with_suffix("").parts).removesuffix(".__init__") for p in files]
 
 
+def _block(module: str) -> str:
+    """The mkdocstrings block of one module; a package that only re-exports shows just its docstring (its
+    objects are documented once, in the module that defines them)."""
+    path = PACKAGE_DIR.parent.joinpath(*module.split("."))
+    init = path / "__init__.py"
+    if init.is_file() and not any(isinstance(node, (ast.FunctionDef, ast.ClassDef))
+                                  for node in ast.parse(init.read_text(encoding="utf-8")).body):
+        return f"::: {module}\n    options:\n      members: false"
+    return f"::: {module}"
+
+
 def api_page(folder: Path, recursive: bool = True) -> Callable[[], str]:
     """A function writing the API page of one sub-package (or, not recursive, of the package's own modules):
     one mkdocstrings block per module, so a new module is documented without editing a list."""
     def page() -> str:
         modules = _modules(folder, recursive)
-        blocks = "\n\n".join(f"::: {m}" for m in modules)
+        blocks = "\n\n".join(_block(m) for m in modules)
         return f"# API: `{modules[0]}`\n\nFrom the docstrings of the code.\n\n{blocks}\n"
     return page
 
