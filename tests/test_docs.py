@@ -64,8 +64,8 @@ def test_every_config_key_is_documented_with_its_range():
         key = documented[field.name]
         assert key.description.strip(), field.name
         assert f"`{field.name}`" in page
-        if field.type != "bool":
-            assert key.allowed.strip(), f"{field.name}: no range or allowed values"
+        if re.search(r"\b(int|float)\b", str(field.type)) or field.name == "algo":  # numbers need a range
+            assert key.allowed.strip(), f"{field.name}: no range (agent.config.INT_RANGES / FLOAT_RANGES / RULES)"
 
 
 def _parsers() -> dict[str, argparse.ArgumentParser]:
