@@ -67,6 +67,7 @@ nav:
       - Training, resume, workers and Ray: guide/training.md
       - Evaluation and the paper's tables: guide/evaluation.md
       - Playback to Tacview, CSV and MAVLink: guide/playback.md
+      - The operator in the loop (ground station, Tacview live): guide/ground-station.md
       - Shipped policies: guide/policies.md
       - Policy cards: policy-cards.md
       - Bad input, crashes and interrupts: guide/guarantees.md
