@@ -27,6 +27,7 @@ import gymnasium as gym
 from redcrl_jsbsim.agent.agent import Agent, resolve_device, set_cpu_threads
 from redcrl_jsbsim.atomic import write_atomically
 from redcrl_jsbsim.cli import add_version, non_negative_int, positive_float, positive_int, process_entry, seed
+from redcrl_jsbsim.commands.live_options import add_tacview_arguments, check_tacview_arguments, open_tacview
 from redcrl_jsbsim.errors import ConfigError, WorkerFailure
 from redcrl_jsbsim.guidance import RandomPolicy, ScriptedGuidance
 from redcrl_jsbsim.paths import RUNS_DIR
@@ -80,6 +81,7 @@ def build_parser() -> argparse.ArgumentParser:
                              "with --workers each process records the episodes it plays, the same files")
     parser.add_argument("--mavlink", metavar="ENDPOINT", default=None,
                         help="stream live to a ground station, e.g. udpout:127.0.0.1:14550 (QGroundControl)")
+    add_tacview_arguments(parser)
     parser.add_argument("--workers", type=non_negative_int, default=0, metavar="N",
                         help="play the episodes on N processes (same seeds, same results, same order as 0, the "
                              "default: in this process)")
@@ -126,18 +128,22 @@ def recorders(directory: str) -> list[EpisodeObserver]:
 def make_observers(args: argparse.Namespace, env: gym.Env) -> list[EpisodeObserver]:
     """The observers of this process's episodes (with --workers the recorders are the workers')."""
     observers: list[EpisodeObserver] = []
-    if args.record is None and args.mavlink is None:
+    if args.record is None and args.mavlink is None and args.tacview_live is None:
         return observers
     from redcrl_jsbsim.export.mavlink_transport import parse_endpoint
-    from redcrl_jsbsim.export.observers import MavlinkObserver
+    from redcrl_jsbsim.export.observers import MavlinkObserver, TacviewObserver
 
     endpoint = parse_endpoint(args.mavlink) if args.mavlink is not None else None  # fail before creating anything
     if args.record is not None and not args.workers:
         observers.extend(recorders(args.record))
     if endpoint is not None:
         from redcrl_jsbsim.export.mavlink_link import MavlinkLink
+        from redcrl_jsbsim.export.operator_link import EnvOperator
 
-        observers.append(MavlinkObserver(MavlinkLink(endpoint)))
+        observers.append(MavlinkObserver(MavlinkLink(endpoint, operator=EnvOperator(writable=False))))
+    server = open_tacview(args)
+    if server is not None:
+        observers.append(TacviewObserver(server))
     return observers
 
 
@@ -175,8 +181,8 @@ def episodes(args: argparse.Namespace, env: gym.Env, policy: Policy, observers: 
 
 
 def check_workers(args: argparse.Namespace) -> None:
-    if args.workers and args.mavlink:
-        raise ConfigError(None, "--mavlink", "--workers 0: one live link shows one episode at a time")
+    if args.workers and (args.mavlink or args.tacview_live):
+        raise ConfigError(None, "--mavlink/--tacview-live", "--workers 0: a live link shows one episode at a time")
     if args.workers and args.policy == "random":
         raise ConfigError(None, "--workers", "0 with --policy random (its stream runs across episodes, so "
                                              "spreading them would change them)")
@@ -229,6 +235,7 @@ def check_arguments(args: argparse.Namespace) -> None:
         check_output_dir(out_dir(args), "--out")
     if args.record is not None:
         check_output_dir(args.record, "--record")
+    check_tacview_arguments(args)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -239,9 +246,10 @@ def main(argv: list[str] | None = None) -> int:
     env = None
     try:
         swept = args.threat_sweep is not None or args.sweep is not None
-        if (args.runs or swept) and (args.record or args.mavlink):
+        if (args.runs or swept) and (args.record or args.mavlink or args.tacview_live):
             mode = "--runs" if args.runs else "--threat-sweep / --sweep"
-            raise ConfigError(None, "--record/--mavlink", f"a plain evaluation; {mode} does not record or stream")
+            raise ConfigError(None, "--record/--mavlink/--tacview-live",
+                              f"a plain evaluation; {mode} does not record or stream")
         check_arguments(args)
         if args.runs:
             return compare_runs(args)
