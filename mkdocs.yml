@@ -65,6 +65,7 @@ nav:
       - Weather and sensors: guide/weather-and-sensors.md
       - Agents and presets: guide/agents.md
       - Training, resume, workers and Ray: guide/training.md
+      - Validation, the best policy, early stopping: guide/validation.md
       - Evaluation and the paper's tables: guide/evaluation.md
       - Playback to Tacview, CSV and MAVLink: guide/playback.md
       - The operator in the loop (ground station, Tacview live): guide/ground-station.md
