@@ -183,9 +183,9 @@ def _signal_after(run: Path, rows: int, sig: int) -> tuple[int, str]:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("sig, rows, code", [(signal.SIGKILL, 5, -9), (signal.SIGINT, 3, 130)])
+@pytest.mark.parametrize("sig, rows, code, in_flight", [(signal.SIGKILL, 5, -9, 4), (signal.SIGINT, 3, 130, 2)])
 def test_a_resume_continues_validation_bit_for_bit(straight: Path, tmp_path: Path, sig: int, rows: int,
-                                                   code: int) -> None:
+                                                   code: int, in_flight: int) -> None:
     """SIGKILL during episode 6 (the checkpoint of episode 4 holds the validation of episode 4 in flight);
     Ctrl-C during episode 4 (the run stops before applying the validation of episode 2, which the resume
     plays again and applies first)."""
@@ -193,6 +193,8 @@ def test_a_resume_continues_validation_bit_for_bit(straight: Path, tmp_path: Pat
     status, err = _signal_after(cut, rows, sig)
     assert status == code and "Traceback" not in err, err
     assert len(RunDir(cut).read_csv()) < EPISODES, "the signal must stop the run before its end"
+    state = load_checkpoint(cut)
+    assert (state["progress"]["episode"], state["validation"]["pending"]["episode"]) == (4, in_flight)
     assert train.main(["--resume", str(cut), "--no-progress"]) == 0
     assert validation_rows(cut) == validation_rows(straight)
     assert episode_rows(cut) == episode_rows(straight)

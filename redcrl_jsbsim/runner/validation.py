@@ -116,12 +116,12 @@ class Validation:
         """At the start of a session and after every booked episode: apply the validation that is due, start
         the next one."""
         st, every, episode = self.state, self.trainer.config.validate_every, self.trainer.episode
+        self._ensure_launched()  # the one in flight at the checkpoint: played again
         if st.pending is not None and episode >= st.pending["episode"] + every:
             self._apply(writer, episode)
         if not st.stopped and st.pending is None and episode > 0 and episode % every == 0 and not self._done(episode):
             self._start()
-        if st.pending is not None and self._running != st.pending["episode"]:
-            self._launch()  # the one in flight at the checkpoint: played again
+            self._ensure_launched()
 
     def finish(self, writer: Any) -> None:
         """The end of the run: apply the one in flight, and validate the last snapshot unless it was."""
@@ -131,8 +131,7 @@ class Validation:
             if last and not self._done(self.trainer.episode):
                 self._start()
             if self.state.pending is not None:
-                if self._running != self.state.pending["episode"]:
-                    self._launch()
+                self._ensure_launched()
                 self._apply(writer, self.trainer.episode)
 
     def close(self) -> None:
@@ -151,9 +150,12 @@ class Validation:
         self.state.pending = {"episode": t.episode, "env_steps": t.env_steps, "updates": t.updates,
                               "wall_s": t.wall_s, "agent": copy.deepcopy(t.agent.state_dict())}
 
-    def _launch(self) -> None:
-        t, snap = self.trainer, self.state.pending
-        assert snap is not None
+    def _ensure_launched(self) -> None:
+        """Hand the snapshot in flight to the validator unless it has it (a resumed session's first call)."""
+        snap = self.state.pending
+        if snap is None or self._running == snap["episode"]:
+            return
+        t = self.trainer
         started = time.perf_counter()
         self.validator.start(validation_job(t.config, t.scenario, snap["agent"]))
         self._running = snap["episode"]
@@ -165,7 +167,11 @@ class Validation:
         snap = st.pending
         assert snap is not None
         started = time.perf_counter()
-        s = summarize(self.validator.result())
+        results = self.validator.result()
+        if len(results) != cfg.validation_episodes:
+            raise RuntimeError(f"validation of episode {snap['episode']}: {len(results)} results of "
+                               f"{cfg.validation_episodes} episodes")
+        s = summarize(results)
         t.wall_s += time.perf_counter() - started  # the learner's wait is training wall time
         waited = time.perf_counter() - started + self._launch_s
         low, high = wilson_interval(s.successes, s.episodes)
