@@ -6,6 +6,7 @@ from __future__ import annotations
 import csv
 import math
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -16,8 +17,9 @@ import pytest
 import torch
 import yaml
 
-from redcrl_jsbsim.agent.checkpoint import load_checkpoint
+from redcrl_jsbsim.agent.checkpoint import load_checkpoint, write_checkpoint
 from redcrl_jsbsim.agent.config import ABSENT_BEFORE_VALIDATION
+from redcrl_jsbsim.atomic import write_atomically
 from redcrl_jsbsim.paths import PROJECT_ROOT
 from redcrl_jsbsim.policy import load_policy, read_card
 from redcrl_jsbsim.runner.metrics import wilson_interval
@@ -226,3 +228,24 @@ def test_a_run_from_before_validation_resumes_without_it(tmp_path: Path) -> None
     config = yaml.safe_load((run / "config.yaml").read_text())
     assert {k: config[k] for k in new_keys} == ABSENT_BEFORE_VALIDATION
     assert len(RunDir(run).read_csv()) == 3 and not (run / "validation.csv").exists()
+
+
+@pytest.mark.slow
+def test_a_better_best_on_disk_is_never_replaced_by_a_worse_one(straight: Path, tmp_path: Path) -> None:
+    """ckpt/best.pt newer and better than the checkpoint knows (found after it, then a crash) stays when the
+    resumed run's validations are worse."""
+    run = tmp_path / "run"
+    shutil.copytree(straight, run)
+    best = run / "ckpt" / "best.pt"
+    state = load_checkpoint(best)
+    state["validation"] = {**state["validation"], "sr": 1.0, "successes": 6, "episode": 5}
+    save_best = {k: v for k, v in state.items() if k not in ("format", "version")}
+    write_atomically(best, lambda f: write_checkpoint(f, save_best))
+    (run / "best_policy.pt").unlink()  # as if killed between the two files
+    edit_checkpoint(run, lambda s: s["validation"].update(best=None))  # the next validation is a new best to it
+    before = best.read_bytes()
+    assert train.main(["--resume", str(run), "--episodes", "10", "--no-progress"]) == 0
+    rows = validation_rows(run)
+    assert len(rows) == 5 and all(float(r["sr"]) < 1.0 for r in rows) and rows[3]["best"] == "1"
+    assert best.read_bytes() == before
+    assert read_card(run / "best_policy.pt")["validation"]["sr"] == 1.0  # the policy file follows best.pt
