@@ -3,28 +3,41 @@
 from __future__ import annotations
 
 import argparse
-import signal
 import sys
 from collections.abc import Callable
 from typing import NoReturn
 
-from redcrl_jsbsim import __version__
+from redcrl_jsbsim import __version__, stopping
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.validate import check_seed
 
 
 def process_entry(main: Callable[[], int]) -> Callable[[], NoReturn]:
-    """A command's process entry (console script, ``python -m``, the checkout's scripts): exit with ``main()``'s
-    status. Once it has returned the process only exits, so a late Ctrl-C (the second of two, arriving as an
-    interrupted command returns 130) must not turn into a KeyboardInterrupt at exit (status -2)."""
+    """A command's process entry (console script, ``python -m``, the checkout's scripts): stop handlers for
+    SIGINT and SIGTERM first, whatever was inherited (:func:`redcrl_jsbsim.stopping.install`), then exit with
+    ``main()``'s status. Once it has returned the process only exits, so a late signal (the second of two,
+    arriving as an interrupted command returns) must not turn into a KeyboardInterrupt at exit. A failed write
+    or read no command handled itself (a full disk: ENOSPC, EFBIG, EIO, a read-only folder) is one line naming
+    the file and status 1."""
     def run() -> NoReturn:
         try:
+            stopping.install()
             code = main()
-            signal.signal(signal.SIGINT, signal.SIG_IGN)
-        except KeyboardInterrupt:
-            code = 130
+            stopping.ignore_stops()
+        except KeyboardInterrupt as exc:
+            code = stopping.exit_status(exc)
+        except OSError as exc:
+            stopping.ignore_stops()
+            print(f"error: {describe_os_error(exc)}", file=sys.stderr)
+            code = 1
         sys.exit(code)
     return run
+
+
+def describe_os_error(exc: OSError) -> str:
+    """``FILE: what went wrong`` of a failed read or write (the file first, as in every error line)."""
+    where = f"{exc.filename}: " if exc.filename is not None else ""
+    return f"{where}{exc.strerror or exc}"
 
 
 def add_version(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:

@@ -18,7 +18,8 @@ import argparse
 import os
 import sys
 
-from redcrl_jsbsim.cli import add_version, process_entry
+from redcrl_jsbsim import stopping
+from redcrl_jsbsim.cli import add_version, describe_os_error, process_entry
 from redcrl_jsbsim.commands.live_options import add_tacview_arguments, check_tacview_arguments, open_tacview
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.export.acmi import TEXT_SUFFIX, ZIP_SUFFIX, write_acmi
@@ -132,15 +133,15 @@ def main(argv: list[str] | None = None, prog: str | None = None) -> int:
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:
         print("interrupted", file=sys.stderr)
-        return 130
+        return stopping.exit_status(exc)
     except BrokenPipeError:  # output piped into `head` & co.: stop quietly (Python docs, signal/SIGPIPE)
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 1
     except OSError as exc:  # a disk that filled up or a folder removed while writing (checked writable up front)
-        print(f"error: {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
-        return 2
+        print(f"error: {describe_os_error(exc)}", file=sys.stderr)
+        return 1
 
 
 cli = process_entry(main)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -33,3 +35,18 @@ def alive(pids: set[int], wait_s: float = 10.0) -> set[int]:
     while any(running(p) for p in pids) and time.monotonic() < deadline:
         time.sleep(0.1)
     return {p for p in pids if running(p)}
+
+
+IGNORING_SIGINT = [sys.executable, "-c", "import os, signal, sys; signal.signal(signal.SIGINT, signal.SIG_IGN); "
+                   "os.execv(sys.executable, [sys.executable, *sys.argv[1:]])"]
+"""A prefix that runs ``python ARGS`` with SIGINT ignored, as ``cmd &`` from a non-interactive shell (nohup, job
+scripts, CI runners) starts it: the disposition survives exec."""
+
+
+def wait_for(condition, proc: subprocess.Popen, timeout_s: float = 180.0, what: str = "the condition") -> None:
+    """Poll ``condition()`` until true; fail if ``proc`` ends first or time runs out."""
+    deadline = time.monotonic() + timeout_s
+    while not condition():
+        assert proc.poll() is None, f"the process ended (status {proc.returncode}) before {what}"
+        assert time.monotonic() < deadline, f"{what} did not happen within {timeout_s:.0f} s"
+        time.sleep(0.1)

@@ -16,7 +16,7 @@ import pytest
 import torch
 
 from agent_support import SMALL, TINY, load_script, run_cli, set_flags, tiny_copy
-from process_support import alive, children_of
+from process_support import IGNORING_SIGINT, alive, children_of
 from redcrl_jsbsim.agent.checkpoint import load_checkpoint
 from redcrl_jsbsim.agent.presets import make_config
 from redcrl_jsbsim.commands import sweep
@@ -105,10 +105,11 @@ def descendants(pid: int) -> set[int]:
 
 
 def test_ctrl_c_stops_every_ray_run_with_a_checkpoint_and_leaves_no_process(tmp_path: Path) -> None:
-    """A sweep process with its own local Ray; one SIGINT once both runs have played an episode."""
+    """A sweep process with its own local Ray, started with SIGINT ignored (as from `nohup ... &`); one SIGINT
+    once both runs have played an episode."""
     out = tmp_path / "compare"
     runs = [out / "td3_seed0", out / "td3_seed1"]
-    proc = subprocess.Popen([sys.executable, "-m", "redcrl_jsbsim.sweep", "--algos", "td3", "--seeds", "0..1",
+    proc = subprocess.Popen([*IGNORING_SIGINT, "-m", "redcrl_jsbsim.sweep", "--algos", "td3", "--seeds", "0..1",
                              "--scenario", str(TINY), "--episodes", "1000", "--out", str(out), "--runs-on", "ray",
                              *set_flags(SMALL)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                             env={**os.environ, "PYTHONPATH": str(PROJECT_ROOT)})

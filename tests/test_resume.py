@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 import torch
 
+from redcrl_jsbsim import stopping
 from redcrl_jsbsim.agent.checkpoint import load_checkpoint
 from redcrl_jsbsim.agent.presets import make_config
 from redcrl_jsbsim.runner.run_dir import RunDir
@@ -141,7 +142,9 @@ def test_train_py_resume_matches_a_straight_run(tmp_path: Path, capsys: pytest.C
     assert strip(RunDir(tmp_path / "a").read_csv()) == strip(RunDir(tmp_path / "b").read_csv())
 
 
-def test_ctrl_c_finishes_the_episode_and_the_run_continues_exactly(tmp_path: Path) -> None:
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_ctrl_c_finishes_the_episode_and_the_run_continues_exactly(tmp_path: Path, signum: int) -> None:
+    """Ctrl-C and SIGTERM (schedulers, systemd, timeout) alike: same rows, updates and parameters after --resume."""
     straight, run_a = new_run(tmp_path, "a")
     log_a = recorder(straight)
     train(straight, run_a, episodes=3, progress=False)
@@ -149,14 +152,17 @@ def test_ctrl_c_finishes_the_episode_and_the_run_continues_exactly(tmp_path: Pat
 
     trainer, run = new_run(tmp_path, "c")
     log_c = recorder(trainer)
-    # A real SIGINT in the middle of episode 2 (update 70 of ~41 per episode).
-    trainer.update_hooks.append(lambda n, r: os.kill(os.getpid(), signal.SIGINT) if n == 70 else None)
+    # A real signal in the middle of episode 2 (update 70 of ~41 per episode), whatever the shell left
+    # SIGINT at (ignored under `nohup ... &`): train() installs its own handlers.
+    before = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
+    trainer.update_hooks.append(lambda n, r: os.kill(os.getpid(), signum) if n == 70 else None)
     assert train(trainer, run, episodes=5, progress=False) == "interrupted"
     assert trainer.stop_requested and trainer.episode == 2  # the cut episode ran to its end and counts
     assert len(run.read_csv()) == 2
+    assert stopping.received() == signum and stopping.exit_status() == 128 + signum  # 130 or 143
     steps_at_stop = trainer.env_steps
     trainer.close()
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # handler restored
+    assert {s: signal.getsignal(s) for s in before} == before  # handlers restored
 
     resumed = Trainer.from_checkpoint(run.checkpoint_file, CPU)
     log_resumed = recorder(resumed)
@@ -164,4 +170,8 @@ def test_ctrl_c_finishes_the_episode_and_the_run_continues_exactly(tmp_path: Pat
     assert train(resumed, run, episodes=3, progress=False) == "done"
     assert [r["episode"] for r in run.read_csv()] == ["1", "2", "3"]
     assert log_c + log_resumed == log_a  # update by update as if never interrupted
+    strip = lambda rows: [{k: v for k, v in r.items() if k != "wall_s"} for r in rows]  # noqa: E731
+    assert strip(run.read_csv()) == strip(run_a.read_csv())
+    a, b = flat_state(straight), flat_state(resumed)
+    assert a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
     resumed.close()

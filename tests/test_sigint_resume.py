@@ -16,6 +16,7 @@ from redcrl_jsbsim.agent.checkpoint import load_checkpoint
 from redcrl_jsbsim.paths import PROJECT_ROOT
 from redcrl_jsbsim.runner.run_dir import RunDir
 from agent_support import SMALL, TINY, load_script, set_flags
+from process_support import IGNORING_SIGINT
 
 train = load_script("train")
 EPISODES = 6
@@ -28,9 +29,10 @@ def rows_without_wall_time(run: Path) -> list[dict[str, str]]:
 
 
 def interrupt_after(run: Path, rows: int, timeout_s: float = 300.0) -> int:
-    """Start train.py in its own process, send SIGINT once ``rows`` episodes are logged; its exit status."""
+    """Start train.py in its own process with SIGINT ignored (as `nohup ... &` does), send SIGINT once ``rows``
+    episodes are logged; its exit status."""
     env = {**os.environ, "PYTHONPATH": str(PROJECT_ROOT)}
-    proc = subprocess.Popen([sys.executable, "-m", "redcrl_jsbsim.commands.train", *COMMON, "--episodes",
+    proc = subprocess.Popen([*IGNORING_SIGINT, "-m", "redcrl_jsbsim.commands.train", *COMMON, "--episodes",
                              str(EPISODES), "--run-dir", str(run)], cwd=PROJECT_ROOT, env=env,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:

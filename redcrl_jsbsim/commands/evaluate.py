@@ -24,6 +24,7 @@ from typing import Any
 
 import gymnasium as gym
 
+from redcrl_jsbsim import stopping
 from redcrl_jsbsim.agent.agent import Agent, resolve_device, set_cpu_threads
 from redcrl_jsbsim.atomic import write_atomically
 from redcrl_jsbsim.cli import add_version, non_negative_int, positive_float, positive_int, process_entry, seed
@@ -255,10 +256,11 @@ def main(argv: list[str] | None = None) -> int:
     except WorkerFailure as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:  # SIGINT or SIGTERM: the results of the episodes that finished
         print(f"interrupted after {len(results)} episodes", file=sys.stderr)
-        if not results:
-            return 130
+        if results:
+            print(format_summary(summarize(results)))
+        return stopping.exit_status(exc)
     finally:
         if env is not None:
             env.close()

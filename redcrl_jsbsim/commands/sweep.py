@@ -9,7 +9,7 @@ each, on a local Ray or the cluster of ``--ray-address`` (runner.sweep_ray; ever
 A finished run (its checkpoint has the episodes, or the minutes) is skipped, an interrupted one is resumed
 (``--resume``), so the same command continues a stopped sweep.
 Each run's output goes to OUT/<algo>_seed<S>.log. At the end OUT gets what ``evaluate.py --runs`` writes
-(comparison.md with Tables 2, 3 and 5, dsr.png). Ctrl-C stops every run with a checkpoint.
+(comparison.md with Tables 2, 3 and 5, dsr.png). Ctrl-C or SIGTERM stops every run with a checkpoint.
 """
 
 from __future__ import annotations
@@ -18,11 +18,13 @@ import argparse
 import os
 import shutil
 import signal
+import subprocess
 import sys
 import time
 from pathlib import Path
 from typing import ContextManager
 
+from redcrl_jsbsim import stopping
 from redcrl_jsbsim.agent.agent import resolve_device
 from redcrl_jsbsim.agent.checkpoint import load_checkpoint
 from redcrl_jsbsim.agent.config import apply_overrides
@@ -120,13 +122,27 @@ def run_all(jobs: list[tuple[str, list[str]]], parallel: int, out: Path) -> list
                     if proc.returncode != 0:
                         failed.append(name)
             time.sleep(0.5)
-    finally:  # interrupted: each run writes its checkpoint and ends
-        for proc, _ in running.values():
-            proc.send_signal(signal.SIGINT)
-        for proc, log in running.values():
-            proc.wait()
+    finally:  # interrupted: each run gets the signal, writes its checkpoint and ends
+        stop_runs([proc for proc, _ in running.values()])
+        for _, log in running.values():
             log.close()
     return failed
+
+
+def stop_runs(procs: list[subprocess.Popen]) -> None:
+    """Pass the stop signal this process got (SIGINT or SIGTERM; SIGINT if none) to every run and wait for them;
+    a further signal meanwhile is passed on as well (the runs then abort, keeping their last checkpoint)."""
+    signum = stopping.received() or signal.SIGINT
+    while True:
+        try:
+            for proc in procs:
+                if proc.poll() is None:
+                    proc.send_signal(signum)
+            for proc in procs:
+                proc.wait()
+            return
+        except stopping.Stopped as again:
+            signum = again.signum
 
 
 MAX_SEEDS = 1000
@@ -179,9 +195,9 @@ def main(argv: list[str] | None = None) -> int:
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:
         print(f"interrupted; run the same command again to resume the sweep in {args.out}", file=sys.stderr)
-        return 130
+        return stopping.exit_status(exc)
     if text is None:
         return 1
     print(text)

@@ -19,11 +19,11 @@ from __future__ import annotations
 
 import argparse
 import shutil
-import signal
 import sys
 from pathlib import Path
 from typing import Any
 
+from redcrl_jsbsim import stopping
 from redcrl_jsbsim.agent.agent import resolve_device, set_cpu_threads
 from redcrl_jsbsim.agent.checkpoint import load_checkpoint
 from redcrl_jsbsim.agent.config import AgentConfig, apply_overrides
@@ -251,24 +251,24 @@ def _train(args: argparse.Namespace) -> int:
         print(f"error: {exc}; " + (f"the last checkpoint is {run_dir.checkpoint_file} (--resume {run_dir.path})"
                                     if kept else f"no checkpoint yet, {run_dir.path} is removed"), file=sys.stderr)
         return 1
-    except KeyboardInterrupt:
-        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)  # a further Ctrl-C must not cut the clean-up
+    except KeyboardInterrupt as exc:
+        previous = stopping.ignore_stops()  # a further signal must not cut the clean-up
         kept = run_dir.checkpoint_file.exists() or args.resume
         print(f"aborted; the last checkpoint is {run_dir.checkpoint_file}" if kept else
               f"aborted before the first checkpoint; {run_dir.path} is removed", file=sys.stderr)
-        return 130
+        return stopping.exit_status(exc)
     finally:
         trainer.close()
         if not finished and not args.resume and not run_dir.checkpoint_file.exists():
             shutil.rmtree(run_dir.path, ignore_errors=True)  # a new run that failed before its first checkpoint
         if previous is not None:
-            signal.signal(signal.SIGINT, previous)
+            stopping.restore(previous)
     rows = run_dir.read_csv()
     m = training_metrics([r["success_reported"] == "1" for r in rows], trainer.config.dsr_window, trainer.config.csr)
     print(f"{status}: {m.episodes} episodes, {trainer.updates} updates, {trainer.wall_s / 60:.1f} min; "
           f"DSR {m.final_dsr:.2f}, PSR {m.psr:.2f}, LT {m.lt if m.lt is not None else 'not reached'}")
     print(f"checkpoint: {run_dir.checkpoint_file}")
-    return 130 if status == "interrupted" else 0
+    return stopping.exit_status() if status == "interrupted" else 0
 
 
 cli = process_entry(main)

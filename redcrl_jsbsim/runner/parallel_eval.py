@@ -8,8 +8,8 @@ does. Each worker plays one episode at a time; results come back in episode orde
 A worker that dies (killed, out of memory, a crash in native code) is reported and replaced, and its episode
 is played again from its seed by the replacement, so the results are still those of the serial evaluation.
 An episode whose worker dies :data:`MAX_DEATHS` times raises :class:`~redcrl_jsbsim.errors.WorkerFailure`.
-Workers ignore Ctrl-C (it is the caller's), and leave as soon as the caller's end of their pipe closes, so
-none outlives the evaluation or the process that started it, even when that one is killed.
+Workers ignore SIGINT and SIGTERM (they are the caller's), and leave as soon as the caller's end of their pipe
+closes, so none outlives the evaluation or the process that started it, even when that one is killed.
 """
 
 from __future__ import annotations
@@ -17,7 +17,6 @@ from __future__ import annotations
 import multiprocessing as mp
 import os
 import queue
-import signal
 import sys
 import threading
 from collections.abc import Callable, Iterator
@@ -29,6 +28,7 @@ import torch
 from tqdm import tqdm
 
 from redcrl_jsbsim.errors import WorkerFailure
+from redcrl_jsbsim.stopping import ignore_stops
 from redcrl_jsbsim.runner.piped_process import PipedProcess, build_or_leave, send_or_leave
 from redcrl_jsbsim.runner.rollout import EpisodeResult, EpisodeStart, Policy, run_episode
 
@@ -39,7 +39,7 @@ Factories = tuple[Callable[[], gym.Env], Callable[[gym.Env], Policy]]
 
 
 def _worker_main(factories: Factories, starts: Connection, results: Connection) -> None:
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    ignore_stops()  # SIGINT and SIGTERM are the parent's to handle; it ends its workers
     torch.set_num_threads(1)
     todo: queue.SimpleQueue[EpisodeStart] = queue.SimpleQueue()
 

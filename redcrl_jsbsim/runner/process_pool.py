@@ -1,8 +1,8 @@
 """Rollout workers as local processes (multiprocessing, spawn context): the default, no service needed.
 
 Each worker has two one-way pipes: states in (a reader thread keeps only the newest, so the learner never
-waits on a worker busy in an episode) and whole episodes out. Workers ignore SIGINT (Ctrl-C is the learner's
-to handle) and leave as soon as the learner's end of their pipe closes, so no worker outlives it, even when
+waits on a worker busy in an episode) and whole episodes out. Workers ignore SIGINT and SIGTERM (they are the
+learner's to handle) and leave as soon as the learner's end of their pipe closes, so no worker outlives it, even when
 the learner is killed. A worker that dies is reported and replaced; only its unfinished episode is lost.
 """
 
@@ -10,17 +10,17 @@ from __future__ import annotations
 
 import multiprocessing as mp
 import os
-import signal
 import threading
 from collections.abc import Callable
 from multiprocessing.connection import Connection, wait
 from typing import Any
 
+from redcrl_jsbsim.stopping import ignore_stops
 from redcrl_jsbsim.runner.piped_process import PipedProcess, build_or_leave, send_or_leave
 from redcrl_jsbsim.runner.workers import EpisodeData, RolloutWorker, WorkerSpec, WorkerState, count_failed_start
 
 def _worker_main(spec: WorkerSpec, states: Connection, episodes: Connection) -> None:
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    ignore_stops()  # SIGINT and SIGTERM are the parent's to handle; it ends its workers
     worker = build_or_leave(lambda: RolloutWorker(spec), f"rollout worker {spec.slot}")
     newest: list[WorkerState | None] = [None]
     arrived = threading.Event()

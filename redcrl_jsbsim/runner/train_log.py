@@ -1,13 +1,9 @@
-"""What a training run reports per episode: the CSV row, the TensorBoard scalars, the progress bar; and the
-Ctrl-C handler of the loop."""
+"""What a training run reports per episode: the CSV row, the TensorBoard scalars, the progress bar."""
 
 from __future__ import annotations
 
 import math
-import signal
-from typing import Any, NamedTuple, Protocol
-
-from tqdm import tqdm
+from typing import Any, NamedTuple
 
 
 class EpisodeSummary(NamedTuple):
@@ -36,36 +32,6 @@ class EpisodeSummary(NamedTuple):
         values["success_reported"] = int(self.success_reported)
         values["wall_s"] = round(self.wall_s, 3)
         return values
-
-
-class Stoppable(Protocol):
-    stop_requested: bool
-
-
-class StopOnInterrupt:
-    """First Ctrl-C sets ``target.stop_requested`` (the loop stops after this episode); a second one raises
-    KeyboardInterrupt."""
-
-    def __init__(self, target: Stoppable) -> None:
-        self.target = target
-        self.previous: Any = None
-
-    def __enter__(self) -> StopOnInterrupt:
-        try:
-            self.previous = signal.signal(signal.SIGINT, self._handle)
-        except ValueError:  # not the main thread: Ctrl-C cannot reach us anyway
-            self.previous = None
-        return self
-
-    def _handle(self, signum: int, frame: Any) -> None:
-        if self.target.stop_requested:
-            raise KeyboardInterrupt
-        self.target.stop_requested = True
-        tqdm.write("Ctrl-C: finishing this episode, then writing a checkpoint (Ctrl-C again to abort)")
-
-    def __exit__(self, *exc: Any) -> None:
-        if self.previous is not None:
-            signal.signal(signal.SIGINT, self.previous)
 
 
 def log_episode(writer: Any, trainer: Any, s: EpisodeSummary, ups: float) -> None:

@@ -19,10 +19,10 @@ project goes through: the in-process learner is one of its observers (the record
 (:mod:`redcrl_jsbsim.runner.worker_feed`) replace :meth:`Trainer.run_episode` with whole episodes played
 elsewhere; :meth:`Trainer.finish_episode` books them the same way.
 
-Ctrl-C: the first one lets the current episode finish as it would have (at most
-the scenario's time limit; a few seconds of CPU), logs it and writes a
+Ctrl-C or SIGTERM (:mod:`redcrl_jsbsim.stopping`): the first one lets the current episode finish as it would
+have (at most the scenario's time limit; a few seconds of CPU), logs it and writes a
 checkpoint, so ``--resume`` continues exactly where an uninterrupted run would
-be. A second Ctrl-C aborts at once; the last checkpoint (written after the first
+be. A second signal aborts at once; the last checkpoint (written after the first
 episode and every ``checkpoint_every`` episodes) stays, and a resume replays the
 episodes after it, bit for bit as after a SIGKILL.
 """
@@ -48,13 +48,14 @@ from redcrl_jsbsim.agent.replay import MFTEReplay
 from redcrl_jsbsim.agent.replay.stage_switch import settle_successes
 from redcrl_jsbsim.agent.td3 import UpdateResult
 from redcrl_jsbsim.atomic import write_atomically
+from redcrl_jsbsim.stopping import Graceful
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.runner.in_process import InProcessLearning
 from redcrl_jsbsim.runner.rollout import EpisodeObserver, EpisodeResult, EpisodeStart, env_for, run_episode
 from redcrl_jsbsim.runner.resume import check_run_fields
 from redcrl_jsbsim.runner.run_dir import RunDir
 from redcrl_jsbsim.runner.seeding import SCHEME, agent_seeds, episode_seed, replay_seeds
-from redcrl_jsbsim.runner.train_log import EpisodeSummary, StopOnInterrupt, log_episode
+from redcrl_jsbsim.runner.train_log import EpisodeSummary, log_episode
 
 
 class Trainer:
@@ -264,7 +265,7 @@ def train(trainer: Trainer, run: RunDir, episodes: int, progress: bool = True, m
     status = "done"
     last_updates, last_wall = trainer.updates, trainer.wall_s
     try:
-        with StopOnInterrupt(trainer):
+        with Graceful(trainer, tqdm.write, "finishing this episode, then writing a checkpoint"):
             while trainer.episode < episodes:
                 if max_wall_s is not None and trainer.wall_s >= max_wall_s:
                     status = "out of time"
