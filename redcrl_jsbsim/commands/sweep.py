@@ -33,6 +33,7 @@ from redcrl_jsbsim.cli import add_version, non_negative_int, positive_float, pos
 from redcrl_jsbsim.commands.rollout_options import add_worker_arguments, backend_session, check_worker_arguments
 from redcrl_jsbsim.commands.train import parse_set
 from redcrl_jsbsim.errors import ConfigError
+from redcrl_jsbsim.locking import FolderLock
 from redcrl_jsbsim.runner import ray_pool
 from redcrl_jsbsim.runner.comparison import write_comparison
 from redcrl_jsbsim.runner.run_dir import RunDir
@@ -210,16 +211,24 @@ def session(args: argparse.Namespace) -> ContextManager[object]:
 
 
 def sweep(args: argparse.Namespace, seeds: list[int]) -> str | None:
-    """Run what is left of the sweep; the comparison's text, None when a run failed."""
+    """Run what is left of the sweep (OUT locked: one sweep per folder); the comparison's text, None when a run
+    failed."""
     args.out.mkdir(parents=True, exist_ok=True)
+    with FolderLock(args.out, "sweep"):
+        return _sweep(args, seeds)
+
+
+def _sweep(args: argparse.Namespace, seeds: list[int]) -> str | None:
     jobs = []
     for algo in args.algos:
         for seed in seeds:
             path = args.out / f"{algo}_seed{seed}"
             status = run_status(path, args.episodes, args.max_minutes)
             print(f"{path.name}: {status}{' (skipped)' if status == 'finished' else ''}")
-            if status == "new" and path.exists():
-                shutil.rmtree(path)  # started, but never reached a checkpoint: nothing to resume
+            if path.exists() and status != "finished":
+                with RunDir(path).lock:  # a train.py of its own on it: refused before any run starts
+                    if status == "new":
+                        shutil.rmtree(path)  # started, but never reached a checkpoint: nothing to resume
             if status != "finished":
                 jobs.append((path.name, train_argv(args, algo, seed, path, status)))
     if args.runs_on == "ray":

@@ -18,6 +18,7 @@ fails before its first checkpoint removes its directory again.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import shutil
 import sys
 from pathlib import Path
@@ -124,7 +125,7 @@ def _hyper_parameters(mapping: dict[str, Any]) -> dict[str, Any]:
     return {k: v for k, v in mapping.items() if k not in RUN_KEYS}
 
 
-def _new_run(args: argparse.Namespace) -> tuple[Trainer, RunDir, int]:
+def _new_run(args: argparse.Namespace, held: contextlib.ExitStack) -> tuple[Trainer, RunDir, int]:
     if args.config:
         args.config = named_file(args.config, CONFIGS_DIR, "config files", (".yaml", ".yml", ".json"))
     file = read_config_file(args.config) if args.config else {}
@@ -146,10 +147,11 @@ def _new_run(args: argparse.Namespace) -> tuple[Trainer, RunDir, int]:
         path = path or default_run_dir(RUNS_DIR, config.algo, trainer.env.unwrapped.scenario.name, run["seed"])
         check_new_run_dir(path)
         run_dir = RunDir(path)
+        held.callback(run_dir.lock.release)
         resolved = {"algo": config.algo, "scenario": trainer.scenario, "episodes": run["episodes"],
                     "seed": run["seed"], "device": str(run["device"]),
                     **_warm_start_keys(trainer, run), **trainer.config.to_dict()}
-        run_dir.create(resolved)
+        run_dir.create(resolved, lock=True)
     except BaseException:
         trainer.close()
         raise
@@ -170,7 +172,7 @@ def _warm_start_keys(trainer: Trainer, run: dict[str, Any]) -> dict[str, Any]:
     return {"init_from": trainer.init_from, "init_replay": bool(run.get("init_replay"))}
 
 
-def _resumed_run(args: argparse.Namespace) -> tuple[Trainer, RunDir, int]:
+def _resumed_run(args: argparse.Namespace, held: contextlib.ExitStack) -> tuple[Trainer, RunDir, int]:
     changed = [f"--{k.replace('_', '-')}" for k in ("config", "scenario", "seed", "run_dir", "init_from",
                                                     "init_replay") if getattr(args, k)]
     if args.overrides:
@@ -180,6 +182,7 @@ def _resumed_run(args: argparse.Namespace) -> tuple[Trainer, RunDir, int]:
                                                            "configuration, scenario and seed")
     run_dir = RunDir(args.resume)
     config = read_run_config(run_dir)
+    held.enter_context(run_dir.lock)  # one process per run directory, until this command ends
     if args.algo is not None and args.algo != config["algo"]:
         raise ConfigError(run_dir.config_file, "algo", f"{args.algo!r} as --algo says, but the run is {config['algo']!r}")
     episodes = args.episodes or config["episodes"]
@@ -222,13 +225,13 @@ def main(argv: list[str] | None = None) -> int:
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    with session:
-        return _train(args)
+    with session, contextlib.ExitStack() as held:
+        return _train(args, held)
 
 
-def _train(args: argparse.Namespace) -> int:
+def _train(args: argparse.Namespace, held: contextlib.ExitStack) -> int:
     try:
-        trainer, run_dir, episodes = _resumed_run(args) if args.resume else _new_run(args)
+        trainer, run_dir, episodes = _resumed_run(args, held) if args.resume else _new_run(args, held)
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

@@ -6,6 +6,7 @@
     RUN_DIR/episodes.csv       one row per finished episode (CSV_FIELDS)
     RUN_DIR/tb/                TensorBoard event files (train/, charts/, losses/, curriculum/, replay/)
     RUN_DIR/ckpt/latest.pt     the latest checkpoint (written atomically)
+    RUN_DIR/.lock              pid, host and command of the process using the run (redcrl_jsbsim.locking)
 
 Checks come before writes: :func:`check_new_run_dir` refuses a directory that
 cannot be created or already holds a run, before anything is written.
@@ -25,6 +26,7 @@ import yaml
 from redcrl_jsbsim.agent.checkpoint import checkpoint_path
 from redcrl_jsbsim.atomic import write_atomically
 from redcrl_jsbsim.errors import ConfigError
+from redcrl_jsbsim.locking import FolderLock
 from redcrl_jsbsim.safe_yaml import read_mapping
 
 CONFIG_FILE = "config.yaml"
@@ -70,13 +72,21 @@ class RunDir:
         self.csv_file = self.path / CSV_FILE
         self.tb_dir = self.path / TB_DIR
         self.checkpoint_file = checkpoint_path(self.path)
+        self.lock = FolderLock(self.path)
+        """One process per run directory (:mod:`redcrl_jsbsim.locking`): train.py takes it (new run or ``--resume``)."""
 
-    def create(self, resolved: dict[str, Any]) -> None:
-        """Make the directory with its config and an empty CSV (header only)."""
+    def create(self, resolved: dict[str, Any], lock: bool = False) -> None:
+        """Make the directory (locked first with ``lock``: train.py), write its config and an empty CSV."""
         try:
             self.path.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
             raise ConfigError(self.path, "--run-dir", f"a directory that can be created ({exc.strerror})") from None
+        if lock:
+            self.lock.acquire()
+        if lock and self.config_file.exists():  # another process made a run here since the directory was checked
+            self.lock.release()
+            raise ConfigError(self.path, "--run-dir", "a new or empty directory (another process started a run "
+                                                      "in it; to continue a run use --resume)")
         self.write_config(resolved)
         self.rewrite_csv([])
 
