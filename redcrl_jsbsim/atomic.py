@@ -2,7 +2,8 @@
 
 Every exporter writes through :func:`write_atomically` so an interrupted run
 (Ctrl-C, a full disk, an exception half-way through an ACMI file) leaves no
-truncated output behind for a user or a later tool to trip over.
+truncated output behind for a user or a later tool to trip over; logs that grow
+(episodes.csv) append through :func:`append_durably`. Both fsync what they wrote.
 """
 
 from __future__ import annotations
@@ -46,22 +47,81 @@ def remove_stale_temps(directory: str | Path) -> list[Path]:
 
 
 def write_atomically(path: str | Path, write: Callable[[BinaryIO], None]) -> Path:
-    """Run ``write`` on a temporary file next to ``path``, then rename it over ``path``.
+    """Run ``write`` on a temporary file next to ``path``, sync it, rename it over ``path``, sync the folder.
 
     The temporary file lives in the same directory so that ``os.replace`` is a
     rename on one file system (atomic on POSIX and Windows). It is created with
     mode 0o666 so the final file respects the user's umask like any ``open``.
+    The data is flushed and fsynced before the rename and the folder after it, so
+    after a power loss ``path`` is the old file or the complete new one. A write
+    that fails (a full disk, a file-size limit, an I/O error, a read-only folder)
+    removes the temporary file and raises the OSError with ``path`` as its file name.
     """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.{secrets.token_hex(4)}{TEMP_SUFFIX}")
-    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
     try:
-        with os.fdopen(fd, "wb") as handle:
-            write(handle)
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
+        make_folder(path.parent)
+        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+        try:
+            with os.fdopen(fd, "wb") as handle:
+                write(handle)
+                handle.flush()
+                os.fsync(handle.fileno())
+            os.replace(tmp, path)
+        except BaseException:
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(tmp)
+            raise
+        sync_folder(path.parent)
+    except OSError as exc:
+        raise naming(exc, path) from None
     return path
+
+
+def append_durably(path: str | Path, data: bytes) -> None:
+    """Append ``data`` to ``path`` (created if absent) and fsync it: all of it or none. A write that fails
+    part-way is cut off again (the file keeps its old length) and raised with ``path`` as its file name."""
+    path = Path(path)
+    try:
+        fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o666)
+    except OSError as exc:
+        raise naming(exc, path) from None
+    try:
+        size = os.fstat(fd).st_size
+        try:
+            view = memoryview(data)
+            while view:
+                view = view[os.write(fd, view):]
+            os.fsync(fd)
+        except OSError as exc:
+            with contextlib.suppress(OSError):
+                os.ftruncate(fd, size)  # shrinking needs no space
+            raise naming(exc, path) from None
+    finally:
+        os.close(fd)
+
+
+def make_folder(folder: Path) -> None:
+    """``mkdir -p``, each folder it creates synced into its parent."""
+    if folder.is_dir():
+        return
+    make_folder(folder.parent)
+    with contextlib.suppress(FileExistsError):
+        folder.mkdir()
+        sync_folder(folder.parent)
+
+
+def sync_folder(folder: Path) -> None:
+    """fsync a folder, so the names created or renamed in it survive a power loss."""
+    fd = os.open(folder, os.O_RDONLY | os.O_DIRECTORY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def naming(exc: OSError, path: Path) -> OSError:
+    """``exc`` with ``path`` as its file name when it had none or named a temporary file (the user's file)."""
+    if exc.filename is not None and TEMP_SUFFIX not in str(exc.filename):
+        return exc
+    return OSError(exc.errno, exc.strerror or str(exc), str(path))

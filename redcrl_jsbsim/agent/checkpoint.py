@@ -10,7 +10,6 @@ for another observation size or algorithm -- is a
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 from typing import Any, BinaryIO
 
@@ -73,11 +72,11 @@ def resolve(path: str | Path) -> Path:
 
 
 def write_checkpoint(handle: BinaryIO, state: dict[str, Any], kind: str = FORMAT) -> None:
-    """Serialise ``state`` into an open binary file and fsync it.
+    """Serialise ``state`` into an open binary file.
 
     Callers pass this to :func:`redcrl_jsbsim.atomic.write_atomically`
-    (temp file + os.replace), so a checkpoint on disk is always complete; the
-    fsync makes the rename safe against a crash too. ``kind`` is FORMAT (a run's checkpoint) or
+    (temp file, fsync, os.replace, folder fsync), so a checkpoint on disk is always complete,
+    also after a power loss. ``kind`` is FORMAT (a run's checkpoint) or
     POLICY_FORMAT (a policy file).
     """
     required = POLICY_KEYS if kind == POLICY_FORMAT else REQUIRED_KEYS
@@ -85,8 +84,6 @@ def write_checkpoint(handle: BinaryIO, state: dict[str, Any], kind: str = FORMAT
     if missing:
         raise ValueError(f"checkpoint state lacks {missing}")
     torch.save(_encode({"format": kind, "version": VERSION, **state}), handle)
-    handle.flush()
-    os.fsync(handle.fileno())
 
 
 def load_checkpoint(path: str | Path, *, algo: str | None = None, obs_dim: int | None = None,

@@ -30,7 +30,7 @@ from redcrl_jsbsim.agent.checkpoint import load_checkpoint
 from redcrl_jsbsim.agent.config import AgentConfig, apply_overrides
 from redcrl_jsbsim.agent.presets import PRESETS, make_config
 from redcrl_jsbsim.atomic import remove_stale_temps
-from redcrl_jsbsim.cli import add_version, positive_float, positive_int, process_entry, seed
+from redcrl_jsbsim.cli import add_version, describe_os_error, positive_float, positive_int, process_entry, seed
 from redcrl_jsbsim.commands.rollout_options import (
     add_rollout_arguments, attach_observers, backend_session, check_rollout_arguments, open_feed,
 )
@@ -39,6 +39,7 @@ from redcrl_jsbsim.paths import CONFIGS_DIR, RUNS_DIR, named_file
 from redcrl_jsbsim.runner.metrics import training_metrics
 from redcrl_jsbsim.runner.resume import check_matches, check_run_fields, read_episode_rows, read_run_config
 from redcrl_jsbsim.runner.run_dir import RunDir, check_new_run_dir, default_run_dir
+from redcrl_jsbsim.runner.tb_events import trim_events
 from redcrl_jsbsim.runner.training import Trainer, train
 from redcrl_jsbsim.runner.warm_start import warm_start
 from redcrl_jsbsim.safe_yaml import parse_yaml, read_mapping
@@ -211,6 +212,7 @@ def _resumed_run(args: argparse.Namespace, held: contextlib.ExitStack) -> tuple[
         if args.episodes:
             run_dir.write_config({**config, "episodes": episodes})
         run_dir.rewrite_csv(rows[: trainer.episode])  # rows after the checkpoint are replayed
+        trim_events(run_dir.tb_dir, trainer.env_steps)  # and so are their TensorBoard points
     except BaseException:
         trainer.close()
         raise
@@ -235,6 +237,9 @@ def _train(args: argparse.Namespace, held: contextlib.ExitStack) -> int:
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    except OSError as exc:  # writing config.yaml, episodes.csv or the TensorBoard log failed
+        print(f"error: {describe_os_error(exc)}", file=sys.stderr)
+        return 1
     finished, previous = False, None
     try:
         attach_observers(trainer, run_dir, args)
@@ -249,10 +254,11 @@ def _train(args: argparse.Namespace, held: contextlib.ExitStack) -> int:
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    except WorkerFailure as exc:
+    except (WorkerFailure, OSError) as exc:  # workers that kept dying; a write that failed (a full disk, ...)
         kept = run_dir.checkpoint_file.exists() or args.resume
-        print(f"error: {exc}; " + (f"the last checkpoint is {run_dir.checkpoint_file} (--resume {run_dir.path})"
-                                    if kept else f"no checkpoint yet, {run_dir.path} is removed"), file=sys.stderr)
+        what = describe_os_error(exc) if isinstance(exc, OSError) else exc
+        print(f"error: {what}; " + (f"the last checkpoint is {run_dir.checkpoint_file} (--resume {run_dir.path})"
+                                     if kept else f"no checkpoint yet, {run_dir.path} is removed"), file=sys.stderr)
         return 1
     except KeyboardInterrupt as exc:
         previous = stopping.ignore_stops()  # a further signal must not cut the clean-up

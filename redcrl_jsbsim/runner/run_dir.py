@@ -24,7 +24,7 @@ from typing import Any
 import yaml
 
 from redcrl_jsbsim.agent.checkpoint import checkpoint_path
-from redcrl_jsbsim.atomic import write_atomically
+from redcrl_jsbsim.atomic import append_durably, write_atomically
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.locking import FolderLock
 from redcrl_jsbsim.safe_yaml import read_mapping
@@ -118,6 +118,7 @@ class RunDir:
         write_atomically(self.csv_file, lambda f: f.write(data))
 
     def append_csv(self, row: dict[str, Any]) -> None:
-        """One finished episode; flushed at once so a crash loses at most the row being written."""
-        with open(self.csv_file, "a", newline="", encoding="utf-8") as f:
-            csv.DictWriter(f, fieldnames=CSV_FIELDS, lineterminator="\n").writerow(row)
+        """One finished episode, appended whole and fsynced (a failed write leaves the file as it was)."""
+        buf = io.StringIO()
+        csv.DictWriter(buf, fieldnames=CSV_FIELDS, lineterminator="\n").writerow(row)
+        append_durably(self.csv_file, buf.getvalue().encode())

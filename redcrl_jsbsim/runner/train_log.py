@@ -34,8 +34,8 @@ class EpisodeSummary(NamedTuple):
         return values
 
 
-def log_episode(writer: Any, trainer: Any, s: EpisodeSummary, ups: float) -> None:
-    """The episode's TensorBoard scalars at the run's env-step count (``trainer``: a runner.training.Trainer)."""
+def episode_scalars(trainer: Any, s: EpisodeSummary, ups: float) -> dict[str, float]:
+    """The episode's TensorBoard scalars (``trainer``: a runner.training.Trainer), logged at its env-step count."""
     cur = trainer.curriculum
     scalars = {
         "train/episode_return": s.ret, "train/episode_steps": s.steps, "train/success_stage": float(s.success_stage),
@@ -54,5 +54,4 @@ def log_episode(writer: Any, trainer: Any, s: EpisodeSummary, ups: float) -> Non
         scalars.update({"losses/critic": losses["critic"], "losses/q_mean": losses["q_mean"]})
     if not math.isnan(losses["actor"]):
         scalars["losses/actor"] = losses["actor"]
-    for tag, value in scalars.items():
-        writer.add_scalar(tag, value, trainer.env_steps)
+    return scalars

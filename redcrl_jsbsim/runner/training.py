@@ -55,7 +55,8 @@ from redcrl_jsbsim.runner.rollout import EpisodeObserver, EpisodeResult, Episode
 from redcrl_jsbsim.runner.resume import check_run_fields
 from redcrl_jsbsim.runner.run_dir import RunDir
 from redcrl_jsbsim.runner.seeding import SCHEME, agent_seeds, episode_seed, replay_seeds
-from redcrl_jsbsim.runner.train_log import EpisodeSummary, log_episode
+from redcrl_jsbsim.runner.tb_events import EventLog
+from redcrl_jsbsim.runner.train_log import EpisodeSummary, episode_scalars
 
 
 class Trainer:
@@ -255,11 +256,9 @@ def train(trainer: Trainer, run: RunDir, episodes: int, progress: bool = True, m
     """Train until ``episodes`` episodes in total, or until the run's training wall time (summed over resumes)
     reaches ``max_wall_s``; returns "done", "out of time" or "interrupted" (a checkpoint is written in all three).
     Episodes come from ``feed`` (rollout workers) or, by default, from the trainer itself."""
-    from torch.utils.tensorboard import SummaryWriter
-
     feed = feed or trainer
     cfg = trainer.config
-    writer = SummaryWriter(str(run.tb_dir), purge_step=trainer.env_steps or None)
+    events = EventLog(run.tb_dir)
     bar = tqdm(total=episodes, initial=min(trainer.episode, episodes), desc=f"train {cfg.algo}", unit="ep",
                disable=not progress, dynamic_ncols=True)
     status = "done"
@@ -277,7 +276,7 @@ def train(trainer: Trainer, run: RunDir, episodes: int, progress: bool = True, m
                 run.append_csv(summary.row())
                 ups = (summary.updates - last_updates) / max(summary.wall_s - last_wall, 1e-9)
                 last_updates, last_wall = summary.updates, summary.wall_s
-                log_episode(writer, trainer, summary, ups)
+                events.write(episode_scalars(trainer, summary, ups), trainer.env_steps)
                 bar.update(1)
                 bar.set_postfix(DSR=f"{summary.dsr_reported:.2f}", stage=f"{summary.stage + 1}/"
                                 f"{trainer.curriculum.n_stages}", stage_DSR=f"{summary.dsr_stage:.2f}",
@@ -290,5 +289,4 @@ def train(trainer: Trainer, run: RunDir, episodes: int, progress: bool = True, m
         trainer.save(run.checkpoint_file)
     finally:
         bar.close()
-        writer.close()
     return status
