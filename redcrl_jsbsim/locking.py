@@ -36,9 +36,12 @@ class FolderLock:
         if self._fd is not None:
             return self
         try:
-            fd = os.open(self.file, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC, 0o666)
+            fd, stamped = os.open(self.file, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC, 0o666), True
         except OSError as exc:
-            raise ConfigError(self.folder, None, f"a folder this process can lock ({exc.strerror})") from None
+            try:  # a read-only folder or file: still lockable (the write that fails later says so)
+                fd, stamped = os.open(self.file, os.O_RDONLY | os.O_CLOEXEC), False
+            except OSError:
+                raise ConfigError(self.folder, None, f"a folder this process can lock ({exc.strerror})") from None
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError as exc:
@@ -49,8 +52,10 @@ class FolderLock:
             raise ConfigError(self.folder, None, f"a {self.what} folder no other process uses; it is in use by "
                                                  f"{holder} (wait for it to end or stop it)") from None
         stamp = f"process {os.getpid()} on {socket.gethostname()} ({' '.join(sys.argv)[:300]})\n".encode()
-        os.ftruncate(fd, 0)
-        os.pwrite(fd, stamp, 0)
+        with contextlib.suppress(OSError):  # a full disk: the lock holds all the same, only unnamed
+            if stamped:
+                os.ftruncate(fd, 0)
+                os.pwrite(fd, stamp, 0)
         self._fd = fd
         return self
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import io
 import os
+import secrets
 import socket
 import time
 from collections.abc import Iterable, Mapping
@@ -35,7 +36,8 @@ class EventLog:
             make_folder(tb_dir)
         except OSError as exc:
             raise OSError(exc.errno, exc.strerror, str(tb_dir)) from None
-        self.file = tb_dir / f"{EVENT_FILE_PREFIX}{int(time.time()):010d}.{socket.gethostname()}.{os.getpid()}"
+        self.file = tb_dir / (f"{EVENT_FILE_PREFIX}{int(time.time()):010d}.{socket.gethostname()}.{os.getpid()}."
+                              f"{secrets.token_hex(4)}")
         self._append([Event(wall_time=time.time(), file_version="brain.Event:2")])
 
     def write(self, scalars: Mapping[str, float], step: int) -> None:
