@@ -11,6 +11,7 @@ from redcrl_jsbsim.export.events import EpisodeEvent
 from redcrl_jsbsim.export.recording import (
     AIR_FIELDS, TARGET_FIELDS, THREAT_FIELDS, UAV_FIELDS, EpisodeHeader, Recording, ScenarioSource,
 )
+from redcrl_jsbsim.scenario import load_scenario
 from redcrl_jsbsim.world.geodesy import LocalFrame
 
 REF_LAT, REF_LON = 40.0, 20.0
@@ -71,7 +72,7 @@ def synthetic_recording(n_steps: int = 120, dt: float = 0.1, stage_note: str = "
     header = EpisodeHeader(
         seed=7, episode_index=3, env_id="redcrl_jsbsim/LRGDE-v0", options={"n_threats": 2},
         scenario=ScenarioSource("scenarios/x.yaml", "0" * 64, "name: x\n",
-                                {"name": "x", "zone": {"size_m": [30000, 30000]}}),
+                                {**load_scenario("lrgde_default").model_dump(mode="json"), "name": "x"}),
         aircraft="f16", ref_lat_deg=REF_LAT, ref_lon_deg=REF_LON, decision_period_s=dt, r_det_m=2000.0, stage=2,
         reason="threat", threat_index=0, software={"redcrl-jsbsim": "0.1.0", "jsbsim": "1.3.3"},
     )

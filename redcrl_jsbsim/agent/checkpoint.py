@@ -10,6 +10,7 @@ for another observation size or algorithm -- is a
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any, BinaryIO
 
@@ -113,4 +114,27 @@ def load_checkpoint(path: str | Path, *, algo: str | None = None, obs_dim: int |
     for key, want in (("algo", algo), ("obs_dim", obs_dim), ("act_dim", act_dim)):
         if want is not None and raw[key] != want:
             raise ConfigError(file, key, f"{want!r} to match the environment/run, but the checkpoint has {raw[key]!r}")
+    where = _non_finite(raw, "")
+    if where is not None:
+        raise ConfigError(file, where.lstrip("."), "finite numbers (a damaged or tampered checkpoint), got NaN or inf")
     return _decode(raw)
+
+
+def _non_finite(value: Any, where: str) -> str | None:
+    """The path of the first NaN or infinity anywhere in a checkpoint's tree (None: all finite); training
+    never writes one, so one is damage, as a NaN in a scenario file would be."""
+    if isinstance(value, torch.Tensor):
+        return where if value.is_floating_point() and not bool(torch.isfinite(value).all()) else None
+    if isinstance(value, float):
+        return where if not math.isfinite(value) else None
+    if isinstance(value, dict):
+        items = value.items()
+    elif isinstance(value, (list, tuple)):
+        items = enumerate(value)
+    else:
+        return None
+    for key, item in items:
+        found = _non_finite(item, f"{where}.{key}" if not (isinstance(key, str) and key == _NDARRAY) else where)
+        if found is not None:
+            return found
+    return None

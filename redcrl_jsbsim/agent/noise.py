@@ -9,6 +9,8 @@ their ``state_dict``. Call ``reset()`` at every episode start and
 
 from __future__ import annotations
 
+import math
+
 from typing import Any
 
 import numpy as np
@@ -58,7 +60,10 @@ class ExplorationNoise:
         for key in self._STATE:
             if key not in state:
                 raise ConfigError(None, f"noise.{key}", "present in the noise state")
-        self._sigma = float(state["sigma"])
+        sigma = state["sigma"]
+        if isinstance(sigma, bool) or not isinstance(sigma, (int, float)) or not 0.0 <= sigma < math.inf:
+            raise ConfigError(None, "noise.sigma", f"a finite number >= 0, got {sigma!r}")
+        self._sigma = float(sigma)
 
 
 class GaussianNoise(ExplorationNoise):

@@ -42,7 +42,6 @@ from __future__ import annotations
 import hashlib
 import io
 import json
-import math
 import zipfile
 from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
@@ -57,6 +56,7 @@ from redcrl_jsbsim.export.columns import (AIR_FIELDS, COLUMNS, COLUMNS_V1, RADII
                                           THREAT_FIELDS, UAV_FIELDS, Frame, frame_at)
 from redcrl_jsbsim.export.events import EpisodeEvent
 from redcrl_jsbsim.export.header_checks import check_edits, check_header_types, parse_events
+from redcrl_jsbsim.scenario import validate_scenario
 
 FORMAT_NAME = "redcrl-episode"
 FORMAT_VERSION = 2
@@ -64,6 +64,9 @@ READABLE_VERSIONS = (1, 2)  #: version 1 had no ``air`` table (always still air,
 
 _STORED_TABLES = frozenset({"uav"})
 OPTIONAL_KEYS = frozenset({"edits"})
+FINITE_TABLES = ("uav", "target", "threat_radii", "reward", "actions")
+"""Tables whose every number is finite (``air`` holds NaN where a sensor saw nothing, ``threats`` in a slot that
+is empty on a row: the whole slot, see :func:`_check_threat_slots`)."""
 _COLUMN_INDEX: dict[str, tuple[str, int]] = {
     name: (table, i) for table, names in COLUMNS.items() for i, name in enumerate(names)
 }
@@ -201,6 +204,7 @@ def load_recording(path: str | Path) -> Recording:
         air[:, :3] = 0.0
         contents["air"] = air
     _check_tables(path, contents, n_steps)
+    validate_scenario(header["scenario"]["resolved"], f"{path}: header.scenario.resolved")  # always, not only to verify
     return Recording(header=EpisodeHeader.from_json(header), tables=contents, events=events)
 
 
@@ -249,5 +253,24 @@ def _check_tables(path: Path, tables: Mapping[str, np.ndarray], n_steps: int) ->
     if actions is None or actions.ndim != 2 or actions.shape[0] != max(n_steps - 1, 0):
         got = None if actions is None else actions.shape
         raise ConfigError(path, "actions", f"shape ({max(n_steps - 1, 0)}, action_dim), got {got}")
-    if n_steps < 1 or not math.isfinite(float(tables["uav"][0, 0])):
-        raise ConfigError(path, "uav", "at least one row with a finite time stamp")
+    if n_steps < 1:
+        raise ConfigError(path, "uav", "at least one row")
+    for name in FINITE_TABLES:
+        values = tables[name]
+        if values.dtype.kind not in "fiu":
+            raise ConfigError(path, name, f"an array of numbers, got dtype {values.dtype}")
+        bad = np.argwhere(~np.isfinite(values))
+        if bad.size:
+            raise ConfigError(path, name, f"finite numbers, got {values[tuple(bad[0])]} at index {bad[0].tolist()}")
+    if (tables["threat_radii"] <= 0).any() or (np.diff(tables["uav"][:, 0]) < 0).any():
+        raise ConfigError(path, "threat_radii / uav.t_s", "radii > 0 and time stamps that never go back")
+    _check_threat_slots(path, tables["threats"])
+
+
+def _check_threat_slots(path: Path, threats: np.ndarray) -> None:
+    """Each threat slot of a row is finite, or NaN as a whole (empty after operator edits); never inf."""
+    nan = np.isnan(threats)
+    bad = np.argwhere(np.isinf(threats) | (nan & ~nan.all(axis=-1, keepdims=True)))
+    if bad.size:
+        raise ConfigError(path, "threats", f"finite numbers (or a slot NaN as a whole), got "
+                                           f"{threats[tuple(bad[0])]} at index {bad[0].tolist()}")

@@ -29,6 +29,17 @@ JSBSIM_ROOT = Path(jsbsim.__file__).resolve().parent
 PROJECT_MODELS_SUBDIR = "models"
 
 
+#: Physically plausible ranges (a definition outside them is a typo, not an aircraft): from the Dead Sea shore to
+#: above the U-2's and SR-71's ceilings (~26 km), speeds to Mach ~3.5, load factors to 15 g (airframes, not
+#: pilots: fighters are built for 9 g, small UAVs for ~15 g) and -10 g, roll rates to 720 deg/s, stall angles
+#: of attack to 90 deg.
+MIN_ALT_M, MAX_ALT_M = -500.0, 30_000.0
+MAX_TAS_MPS = 1_200.0
+MAX_LOAD_G, MIN_LOAD_G = 15.0, -10.0
+MAX_ROLL_RATE_DPS = 720.0
+MAX_ALPHA_DEG = 90.0
+
+
 class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
@@ -36,10 +47,10 @@ class _Strict(BaseModel):
 class Envelope(_Strict):
     """Where the aircraft trims at the reset and may fly; outside it the core reports OUT_OF_ENVELOPE."""
 
-    alt_min_m: Real = Field(description="lowest altitude the aircraft may fly, metres")
-    alt_max_m: Real = Field(description="highest altitude the aircraft may fly, metres")
-    tas_min_mps: Real = Field(gt=0, description="lowest true airspeed, m/s")
-    tas_max_mps: Real = Field(gt=0, description="highest true airspeed, m/s")
+    alt_min_m: Real = Field(ge=MIN_ALT_M, le=MAX_ALT_M, description="lowest altitude the aircraft may fly, metres")
+    alt_max_m: Real = Field(ge=MIN_ALT_M, le=MAX_ALT_M, description="highest altitude the aircraft may fly, metres")
+    tas_min_mps: Real = Field(gt=0, le=MAX_TAS_MPS, description="lowest true airspeed, m/s")
+    tas_max_mps: Real = Field(gt=0, le=MAX_TAS_MPS, description="highest true airspeed, m/s")
 
     @model_validator(mode="after")
     def _ordered(self) -> "Envelope":
@@ -53,12 +64,14 @@ class Envelope(_Strict):
 class Limits(_Strict):
     """Hard limits of the autopilot: command clip, roll rate, g and angle-of-attack protection."""
 
-    nz_max_g: Real = Field(gt=0, description="bound of the steering load factor command |n_z|")
-    roll_rate_max_dps: Real = Field(gt=0, description="bound of the commanded roll rate, degrees per second")
-    n_max_g: Real = Field(gt=1, description="largest normal load factor the autopilot commands")
-    n_min_g: Real = Field(lt=1, description="smallest normal load factor the autopilot commands")
-    alpha_protect_deg: Real = Field(description="angle of attack where the load-factor command starts to be cut")
-    alpha_max_deg: Real = Field(description="stall angle of attack: never to be reached")
+    nz_max_g: Real = Field(gt=0, le=MAX_LOAD_G, description="bound of the steering load factor command |n_z|")
+    roll_rate_max_dps: Real = Field(gt=0, le=MAX_ROLL_RATE_DPS,
+                                    description="bound of the commanded roll rate, degrees per second")
+    n_max_g: Real = Field(gt=1, le=MAX_LOAD_G, description="largest normal load factor the autopilot commands")
+    n_min_g: Real = Field(ge=MIN_LOAD_G, lt=1, description="smallest normal load factor the autopilot commands")
+    alpha_protect_deg: Real = Field(gt=0, le=MAX_ALPHA_DEG,
+                                    description="angle of attack where the load-factor command starts to be cut")
+    alpha_max_deg: Real = Field(gt=0, le=MAX_ALPHA_DEG, description="stall angle of attack: never to be reached")
 
     @model_validator(mode="after")
     def _consistent(self) -> "Limits":
@@ -117,7 +130,7 @@ class AircraftSpec(_Strict):
     model: str = Field(description="JSBSim model name: aircraft/models/<model>/ first, then the bundled models")
     description: str = Field("", description="free text describing the aircraft")
     retract_gear: Annotated[bool, Strict()] = Field(True, description="raise the gear before trimming (harmless on fixed gear)")
-    settle_s: Real = Field(gt=0, description="time after a step command from which the turn counts as settled")
+    settle_s: Real = Field(gt=0, le=600, description="time after a step command from which the turn counts as settled")
     envelope: Envelope
     limits: Limits
     autopilot: AutopilotGains

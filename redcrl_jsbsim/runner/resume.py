@@ -79,10 +79,18 @@ def check_matches(config: dict[str, Any], source: Path, state: dict[str, Any], p
         raise ConfigError(path, "algo", f"{config['algo']!r} as in {source}, but the checkpoint is {state['algo']!r}")
     if state["run"]["seed"] != config["seed"]:
         raise ConfigError(path, "run.seed", f"{config['seed']} as in {source}, got {state['run']['seed']}")
+    if not _same_file(state["run"]["scenario"], config["scenario"]):
+        raise ConfigError(path, "run.scenario", f"the run's scenario {config['scenario']} (as in {source}), but the "
+                                                f"checkpoint was trained on {state['run']['scenario']}")
     for key, value in state["config"].items():
         if key not in config or config[key] != value:
             raise ConfigError(source, key, f"{value!r} as in the checkpoint {path} (config.yaml was changed or the "
                                            f"checkpoint comes from another run), got {config.get(key)!r}")
+
+
+def _same_file(a: str, b: str) -> bool:
+    """Two scenario paths name the same file (or, for a name such as lrgde_quick, the same name)."""
+    return a == b or Path(a).resolve() == Path(b).resolve()
 
 
 def read_episode_rows(run_dir: RunDir, episodes_done: int) -> list[dict[str, str]]:

@@ -137,6 +137,12 @@ def _threat_centres(s: Scenario) -> Iterator[tuple[float, float]]:
 
 def _threat_problems(s: Scenario) -> Iterator[Problem]:
     t = s.threats
+    half = min(s.zone.size_m) / 2
+    if t.influence_radius_m[1] > half:
+        yield "threats.influence_radius_m", (
+            f"influence radii at most half the zone's smaller side ({half:g} m: a threat area that fits in the "
+            f"zone), got up to {t.influence_radius_m[1]:g} m"
+        )
     if t.cutoff_radius_m[1] > t.influence_radius_m[0]:
         yield "threats.cutoff_radius_m", (
             f"cutoff radii at most the smallest influence radius ({t.influence_radius_m[0]:g} m), "
