@@ -71,6 +71,7 @@ nav:
       - Shipped policies: guide/policies.md
       - Policy cards: policy-cards.md
       - Bad input, crashes and interrupts: guide/guarantees.md
+      - Stopping, locks and storage: guide/stopping-and-storage.md
       - Installing: guide/install.md
   - Results:
       - lrgde_quick comparison: results/index.md

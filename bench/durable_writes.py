@@ -3,7 +3,7 @@
     python bench/durable_writes.py [--episodes 30] [--repeats 3]
 
 Trains the same seeded tiny TD3 run (tests/data/tiny_quick.yaml, 60-decision episodes, a checkpoint after
-every episode: the worst case, the default is every 10) with the writes as shipped (episodes.csv row and
+every episode: the worst case, the default is every 25) with the writes as shipped (episodes.csv row and
 TensorBoard point appended and fsynced, checkpoint written atomically with file and folder fsynced) and with
 ``os.fsync`` made a no-op (the baseline: the same writes, left to the page cache), interleaved in every repeat
 so that machine load hits both alike. Reports the fastest repeat of each and the median overhead within a
