@@ -16,10 +16,10 @@ mission protocol and commands (docs/guide/ground-station.md); with
 from __future__ import annotations
 
 import argparse
-import signal
 import sys
 from typing import Any
 
+from redcrl_jsbsim import stopping
 from redcrl_jsbsim.cli import add_version, non_negative_int, positive_float, process_entry, seed
 from redcrl_jsbsim.commands.live_options import (add_security_arguments, add_tacview_arguments,
                                                  check_tacview_arguments, link_security, open_tacview)
@@ -28,18 +28,6 @@ from redcrl_jsbsim.validate import check_output_dir
 
 SCRIPTED = ("scripted", "pursuit")
 DEFAULT_ENDPOINT = "udpin:127.0.0.1:14550"
-
-
-class Stopped(Exception):
-    """SIGINT or SIGTERM arrived; ``code`` is the exit status (128 + the signal)."""
-
-    def __init__(self, signum: int) -> None:
-        super().__init__(signum)
-        self.code = 128 + signum
-
-
-def _stop(signum: int, frame: Any) -> None:
-    raise Stopped(signum)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -126,32 +114,31 @@ def fly(args: argparse.Namespace) -> int:
                 print(f"episode {episode}: ended by the operator", flush=True)
             episode += 1
     finally:
-        for signum in (signal.SIGINT, signal.SIGTERM):  # a second signal must not cut the clean-up
-            signal.signal(signum, signal.SIG_IGN)
-        for observer in observers:
-            observer.close()
-        env.close()
-        if link is not None:
-            print(f"MAVLink: {link.ignored} messages ignored (other addresses, missing or bad signatures)",
-                  flush=True)
+        previous = stopping.ignore_stops()  # a second signal must not cut the clean-up
+        try:
+            for observer in observers:
+                observer.close()
+            env.close()
+            if link is not None:
+                print(f"MAVLink: {link.ignored} messages ignored (other addresses, missing or bad signatures)",
+                      flush=True)
+        finally:
+            stopping.restore(previous)
     return 0
 
 
 def main(argv: list[str] | None = None) -> int:
-    # installed first, also when SIGINT came in ignored (a shell's background job); restored on return
-    previous = {signum: signal.signal(signum, _stop) for signum in (signal.SIGINT, signal.SIGTERM)}
+    """SIGINT and SIGTERM (handlers installed by the process entry, before torch and JSBSim are imported, also
+    when SIGINT came in ignored) stop the flight: status 130 / 143."""
     try:
         args = build_parser().parse_args(argv)
         return fly(args)
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    except Stopped as stop:
+    except KeyboardInterrupt as exc:
         print("stopped", file=sys.stderr)
-        return stop.code
-    finally:
-        for signum, handler in previous.items():
-            signal.signal(signum, handler)
+        return stopping.exit_status(exc)
 
 
 cli = process_entry(main)

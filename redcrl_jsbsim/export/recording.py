@@ -269,6 +269,8 @@ def _check_tables(path: Path, tables: Mapping[str, np.ndarray], n_steps: int) ->
 
 def _check_threat_slots(path: Path, threats: np.ndarray) -> None:
     """Each threat slot of a row is finite, or NaN as a whole (empty after operator edits); never inf."""
+    if threats.dtype.kind != "f":
+        raise ConfigError(path, "threats", f"an array of numbers, got dtype {threats.dtype}")
     nan = np.isnan(threats)
     bad = np.argwhere(np.isinf(threats) | (nan & ~nan.all(axis=-1, keepdims=True)))
     if bad.size:
