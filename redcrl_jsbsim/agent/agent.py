@@ -17,23 +17,26 @@ import torch
 from redcrl_jsbsim.agent.checkpoint import POLICY_FORMAT, load_checkpoint
 from redcrl_jsbsim.agent.config import AgentConfig, apply_overrides
 from redcrl_jsbsim.agent.history import ActingHistory
-from redcrl_jsbsim.agent.networks import build_actor, build_critic
+from redcrl_jsbsim.agent.learners import LEARNERS
 from redcrl_jsbsim.agent.parts import build_noise
-from redcrl_jsbsim.agent.td3 import TD3
 from redcrl_jsbsim.errors import ConfigError
+
+
+def _cuda() -> torch.device:
+    if not torch.cuda.is_available():
+        raise ConfigError(None, "--device", "cpu or auto: CUDA is not available on this machine")
+    return torch.device("cuda")
+
+
+_DEVICES = {"auto": lambda: torch.device("cuda" if torch.cuda.is_available() else "cpu"),
+            "cpu": lambda: torch.device("cpu"), "cuda": _cuda}
 
 
 def resolve_device(name: str) -> torch.device:
     """``auto`` = CUDA when present, else CPU; ``cuda`` without a GPU is a ConfigError."""
-    if name == "auto":
-        return torch.device("cuda" if torch.cuda.is_available() else "cpu")
-    if name == "cpu":
-        return torch.device("cpu")
-    if name == "cuda":
-        if not torch.cuda.is_available():
-            raise ConfigError(None, "--device", "cpu or auto: CUDA is not available on this machine")
-        return torch.device("cuda")
-    raise ConfigError(None, "--device", f"auto, cpu or cuda, got {name!r}")
+    if name not in _DEVICES:
+        raise ConfigError(None, "--device", f"auto, cpu or cuda, got {name!r}")
+    return _DEVICES[name]()
 
 
 def set_cpu_threads(config: AgentConfig, device: torch.device) -> None:
@@ -59,9 +62,7 @@ class Agent:
         # disturbs whatever else seeded torch.
         with torch.random.fork_rng(devices=[]):
             torch.manual_seed(int(init_seed))
-            actor = build_actor(config, obs_dim, act_dim)
-            critics = [build_critic(config, obs_dim, act_dim) for _ in range(config.n_critics)]
-        self.learner = TD3(actor, critics, config, device, seed=int(learner_seed))
+            self.learner = LEARNERS.get(config.learner).build(config, obs_dim, act_dim, device, int(learner_seed))
         self.history = ActingHistory(config.window, obs_dim, act_dim)
         self.noise = build_noise(config, act_dim)
         self.noise_rng = np.random.default_rng(int(noise_seed))

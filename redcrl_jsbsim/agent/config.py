@@ -20,6 +20,7 @@ from typing import Any, Literal
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.validate import is_real
 
+LearnerKind = Literal["td3"]
 NetworkKind = Literal["mlp", "lstm", "blpn"]
 ReplayKind = Literal["uniform", "prioritized", "mfte"]
 CurriculumKind = Literal["adt", "fixed"]
@@ -56,6 +57,8 @@ class AgentConfig:
     """Width of BLPN's dense o1 branch."""
 
     # --- update rule (TD3; DDPG/RDPG = one critic, no delay, no smoothing) --------------
+    learner: LearnerKind = "td3"
+    """The update rule (:data:`~redcrl_jsbsim.agent.learners.LEARNERS`): td3 (DDPG with ``n_critics: 1``)."""
     n_critics: int = 2
     """2 = clipped double-Q (TD3); 1 = a single critic (DDPG)."""
     policy_delay: int = 2

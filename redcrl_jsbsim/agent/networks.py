@@ -17,12 +17,13 @@ gradient (the actor step).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import torch
 from torch import nn
 
-from redcrl_jsbsim.agent.config import AgentConfig
+from redcrl_jsbsim.agent.config import AgentConfig, NetworkKind
+from redcrl_jsbsim.agent.registry import Registry
 from redcrl_jsbsim.agent.sequence import MaskedLSTM, Window
 
 #: Scale of the uniform init of the last layer (DDPG paper): starts actions near 0
@@ -172,21 +173,24 @@ class BLPNCritic(Critic):
         return self.inputs(window)
 
 
+#: Actor and critic builders ``(config, obs_dim, act_dim) -> network`` by ``AgentConfig.network``.
+ACTORS: Registry[Callable[[AgentConfig, int, int], Actor]] = Registry("network", NetworkKind)
+CRITICS: Registry[Callable[[AgentConfig, int, int], Critic]] = Registry("network", NetworkKind)
+ACTORS.add("mlp", lambda c, obs, act: MLPActor(obs, act, c.hidden))
+CRITICS.add("mlp", lambda c, obs, act: MLPCritic(obs, act, c.hidden))
+ACTORS.add("lstm", lambda c, obs, act: RecurrentActor(obs, act, c.lstm_hidden, c.actor_lstm_layers, c.hidden))
+CRITICS.add("lstm", lambda c, obs, act: RecurrentCritic(obs, act, c.lstm_hidden, c.critic_lstm_layers, c.hidden))
+ACTORS.add("blpn", lambda c, obs, act: BLPNActor(obs, act, c.o1_dim, c.o1_hidden, c.lstm_hidden,
+                                                 c.actor_lstm_layers, c.hidden))
+CRITICS.add("blpn", lambda c, obs, act: BLPNCritic(obs, act, c.o1_dim, c.o1_hidden, c.lstm_hidden,
+                                                   c.critic_lstm_layers, c.hidden))
+
+
 def build_actor(config: AgentConfig, obs_dim: int, act_dim: int) -> Actor:
     """The actor that ``config.network`` names, sized by the config."""
-    if config.network == "mlp":
-        return MLPActor(obs_dim, act_dim, config.hidden)
-    if config.network == "lstm":
-        return RecurrentActor(obs_dim, act_dim, config.lstm_hidden, config.actor_lstm_layers, config.hidden)
-    return BLPNActor(obs_dim, act_dim, config.o1_dim, config.o1_hidden, config.lstm_hidden,
-                     config.actor_lstm_layers, config.hidden)
+    return ACTORS.get(config.network)(config, obs_dim, act_dim)
 
 
 def build_critic(config: AgentConfig, obs_dim: int, act_dim: int) -> Critic:
     """One critic of the kind ``config.network`` names (TD3 builds two)."""
-    if config.network == "mlp":
-        return MLPCritic(obs_dim, act_dim, config.hidden)
-    if config.network == "lstm":
-        return RecurrentCritic(obs_dim, act_dim, config.lstm_hidden, config.critic_lstm_layers, config.hidden)
-    return BLPNCritic(obs_dim, act_dim, config.o1_dim, config.o1_hidden, config.lstm_hidden,
-                      config.critic_lstm_layers, config.hidden)
+    return CRITICS.get(config.network)(config, obs_dim, act_dim)

@@ -22,7 +22,7 @@ host once, at its end.
 from __future__ import annotations
 
 import copy
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -30,8 +30,9 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
-from redcrl_jsbsim.agent.config import AgentConfig
-from redcrl_jsbsim.agent.networks import Actor, Critic
+from redcrl_jsbsim.agent.config import AgentConfig, LossKind, OptimizerKind
+from redcrl_jsbsim.agent.networks import Actor, Critic, build_actor, build_critic
+from redcrl_jsbsim.agent.registry import Registry
 from redcrl_jsbsim.agent.sequence import Window
 
 
@@ -110,11 +111,17 @@ def soft_update(target: list[torch.Tensor], source: list[torch.Tensor], tau: flo
 _IMPLEMENTATION = {"fused": True, "foreach": None}
 
 
-def _optimizer(params: list[nn.Parameter], lr: float, config: AgentConfig) -> torch.optim.Optimizer:
-    if config.optimizer == "adamw":
-        return torch.optim.AdamW(params, lr=lr, weight_decay=config.weight_decay, amsgrad=config.amsgrad,
-                                 **_IMPLEMENTATION)
-    return torch.optim.Adam(params, lr=lr, amsgrad=config.amsgrad, **_IMPLEMENTATION)
+#: ``(params, lr, config) -> optimizer`` by ``AgentConfig.optimizer``.
+OPTIMIZERS: Registry[Callable[[list[nn.Parameter], float, AgentConfig], torch.optim.Optimizer]] = Registry(
+    "optimizer", OptimizerKind)
+OPTIMIZERS.add("adam", lambda params, lr, c: torch.optim.Adam(params, lr=lr, amsgrad=c.amsgrad, **_IMPLEMENTATION))
+OPTIMIZERS.add("adamw", lambda params, lr, c: torch.optim.AdamW(params, lr=lr, weight_decay=c.weight_decay,
+                                                                amsgrad=c.amsgrad, **_IMPLEMENTATION))
+#: ``(q per critic, y, q - y per critic) -> per-sample critic loss`` by ``AgentConfig.loss``.
+LOSSES: Registry[Callable[[list[torch.Tensor], torch.Tensor, list[torch.Tensor]], torch.Tensor]] = Registry(
+    "loss", LossKind)
+LOSSES.add("mse", lambda q, y, errors: sum(e.pow(2) for e in errors))
+LOSSES.add("huber", lambda q, y, errors: sum(F.huber_loss(qi, y, reduction="none") for qi in q))
 
 
 def _load_optimizer(optimizer: torch.optim.Optimizer, state: dict[str, Any]) -> None:
@@ -144,11 +151,20 @@ class TD3:
         self._critic_params = list(self.critics.parameters())
         self._target_params = list(self.actor_target.parameters()) + list(self.critics_target.parameters())
         self._online_params = self._actor_params + self._critic_params
-        self.actor_optimizer = _optimizer(self._actor_params, config.lr_actor, config)
-        self.critic_optimizer = _optimizer(self._critic_params, config.lr_critic, config)
+        optimizer = OPTIMIZERS.get(config.optimizer)
+        self.actor_optimizer = optimizer(self._actor_params, config.lr_actor, config)
+        self.critic_optimizer = optimizer(self._critic_params, config.lr_critic, config)
         self.generator = torch.Generator(device=device)
         self.generator.manual_seed(seed)
         self.updates = 0
+
+    @classmethod
+    def build(cls, config: AgentConfig, obs_dim: int, act_dim: int, device: torch.device, seed: int) -> TD3:
+        """The actor and ``n_critics`` critics ``config.network`` names (drawing their init from torch's global
+        RNG, in that order), and the learner over them."""
+        actor = build_actor(config, obs_dim, act_dim)
+        return cls(actor, [build_critic(config, obs_dim, act_dim) for _ in range(config.n_critics)], config, device,
+                   seed)
 
     # -- targets and errors ---------------------------------------------------------
     @torch.no_grad()
@@ -184,11 +200,7 @@ class TD3:
         window = Window(b.obs_hist, b.act_hist, b.mask)
         q = self._q(window, b.action)
         errors = [qi - y for qi in q]
-        if self.config.loss == "huber":
-            per_sample = sum(F.huber_loss(qi, y, reduction="none") for qi in q)
-        else:
-            per_sample = sum(e.pow(2) for e in errors)
-        critic_loss = (b.weights * per_sample).mean()
+        critic_loss = (b.weights * LOSSES.get(self.config.loss)(q, y, errors)).mean()
         self.critic_optimizer.zero_grad(set_to_none=True)
         critic_loss.backward()
         self._clip(self._critic_params)

@@ -40,8 +40,6 @@ from redcrl_jsbsim.runner.sweep import parse_range, parse_sweep, scenario_sweep,
 from redcrl_jsbsim.scenario.schema import MAX_THREATS
 from redcrl_jsbsim.validate import MAX_SEED, check_output_dir
 
-POLICIES = ("scripted", "pursuit", "random", "checkpoint")
-
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
@@ -97,19 +95,27 @@ def reset_options(args: argparse.Namespace) -> dict[str, Any]:
     return options
 
 
+def _checkpoint_policy(args: argparse.Namespace, env: gym.Env) -> Policy:
+    if args.checkpoint is None:
+        raise ConfigError(None, "--checkpoint", "a checkpoint path for --policy checkpoint")
+    agent = Agent.from_checkpoint(args.checkpoint, resolve_device(args.device),
+                                  obs_dim=env.observation_space.shape[0], act_dim=env.action_space.shape[0])
+    set_cpu_threads(agent.config, agent.device)
+    return agent
+
+
+#: ``--policy`` name -> ``(args, env) -> policy``.
+POLICIES: dict[str, Callable[[argparse.Namespace, gym.Env], Policy]] = {
+    "scripted": lambda args, env: ScriptedGuidance.for_env(env),
+    "pursuit": lambda args, env: ScriptedGuidance.pursuit_for_env(env),
+    "random": lambda args, env: RandomPolicy(env.action_space, seed=args.seed),
+    "checkpoint": _checkpoint_policy,
+}
+
+
 def make_policy(args: argparse.Namespace, env: gym.Env) -> Policy:
-    if args.policy == "scripted":
-        return ScriptedGuidance.for_env(env)
-    if args.policy == "pursuit":
-        return ScriptedGuidance.pursuit_for_env(env)
-    if args.policy == "checkpoint":
-        if args.checkpoint is None:
-            raise ConfigError(None, "--checkpoint", "a checkpoint path for --policy checkpoint")
-        agent = Agent.from_checkpoint(args.checkpoint, resolve_device(args.device),
-                                      obs_dim=env.observation_space.shape[0], act_dim=env.action_space.shape[0])
-        set_cpu_threads(agent.config, agent.device)
-        return agent
-    return RandomPolicy(env.action_space, seed=args.seed)
+    """The policy ``--policy`` names, for ``env``."""
+    return POLICIES[args.policy](args, env)
 
 
 def make_observers(args: argparse.Namespace, env: gym.Env) -> list[EpisodeObserver]:

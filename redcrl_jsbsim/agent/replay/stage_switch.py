@@ -29,14 +29,12 @@ from __future__ import annotations
 
 from collections import deque
 from collections.abc import Callable
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from redcrl_jsbsim.errors import ConfigError
 
-if TYPE_CHECKING:
-    from redcrl_jsbsim.agent.replay.storage import SequenceReplay
 
 class SuccessLedger:
     """(absolute position, final distance in m) of every stored step that ended an episode in success, in the
@@ -91,6 +89,7 @@ class StageSwitchEdits:
 
     capacity: int
     n_step: int
+    successes: SuccessLedger
     _head: int
     _episode_start: np.ndarray
     _terminated: np.ndarray
@@ -131,16 +130,23 @@ class StageSwitchEdits:
                 self._set_sampleable(int(slot), False)
 
 
-def settle_successes(replay: SequenceReplay, r_det_m: float, mode: str, bonus: float) -> int:
+#: What a stage switch does to one stored success at ``position`` (given the success bonus), by mode;
+#: ``keep`` does nothing and leaves the ledger unread.
+_SETTLE: dict[str, Callable[[StageSwitchEdits, int, float], None] | None] = {
+    "keep": None,
+    "relabel": lambda replay, position, bonus: replay.cut(position, -bonus),
+    "retire": lambda replay, position, bonus: replay.retire(replay.reaching(position)),
+}
+
+
+def settle_successes(replay: StageSwitchEdits, r_det_m: float, mode: str, bonus: float) -> int:
     """Apply ``mode`` to the stored successes farther than ``r_det_m``; returns how many were handled."""
-    if mode == "keep":
-        return 0
-    if mode not in ("relabel", "retire"):
+    if mode not in _SETTLE:
         raise ValueError(f"stage_switch must be keep, relabel or retire, got {mode!r}")
+    settle = _SETTLE[mode]
+    if settle is None:
+        return 0
     positions = replay.successes.take_beyond(r_det_m, replay.oldest_position)
     for position in positions:
-        if mode == "relabel":
-            replay.cut(position, -bonus)
-        else:
-            replay.retire(replay.reaching(position))
+        settle(replay, position, bonus)
     return len(positions)

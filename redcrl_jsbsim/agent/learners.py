@@ -1,0 +1,13 @@
+"""The update rules an agent learns with, by ``AgentConfig.learner``: each registered class builds itself
+and its networks with ``build(config, obs_dim, act_dim, device, seed)``."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from redcrl_jsbsim.agent.config import LearnerKind
+from redcrl_jsbsim.agent.registry import Registry
+from redcrl_jsbsim.agent.td3 import TD3
+
+LEARNERS: Registry[Any] = Registry("learner", LearnerKind)
+LEARNERS.add("td3", TD3)
