@@ -1,4 +1,5 @@
-"""The agent: TD3 learner + acting history + exploration noise, usable as an evaluation Policy.
+"""The agent: a learner (:class:`~redcrl_jsbsim.agent.learner.Learner`, the one ``config.learner`` names) +
+acting history + exploration noise, usable as an evaluation Policy.
 
 Acting builds its window with :class:`~redcrl_jsbsim.agent.history.ActingHistory`,
 the same code replay sampling uses, so the policy learns from exactly the
@@ -84,20 +85,16 @@ class Agent:
         else:
             self.history.reset(obs)
             self._started = True
-        action = self.policy_action(*self.history.window())
         if self.explore:
-            action = np.clip(action + self.noise.sample(self.noise_rng), -1.0, 1.0).astype(np.float32)
+            action = self.learner.act(*self.history.window(), self.noise, self.noise_rng)
+        else:
+            action = self.policy_action(*self.history.window())
         self._last_action = action
         return action
 
     def policy_action(self, obs_hist: np.ndarray, act_hist: np.ndarray, mask: np.ndarray) -> np.ndarray:
         """The actor's deterministic action for one window (L, .) -- the decision AIT measures."""
-        d = self.device
-        with torch.inference_mode():
-            a = self.learner.actor(torch.as_tensor(obs_hist, device=d).unsqueeze(0),
-                                   torch.as_tensor(act_hist, device=d).unsqueeze(0),
-                                   torch.as_tensor(mask, device=d).unsqueeze(0))
-        return a[0].cpu().numpy()
+        return self.learner.act(obs_hist, act_hist, mask)
 
     # -- persistence ----------------------------------------------------------------
     def state_dict(self) -> dict[str, Any]:
@@ -120,7 +117,7 @@ class Agent:
         policy_file = state["format"] == POLICY_FORMAT
         try:
             if policy_file:
-                agent.learner.actor.load_state_dict(state["actor"])
+                agent.learner.load_actor(state["actor"])
             else:
                 agent.load_state_dict(state["agent"])
         except (KeyError, RuntimeError, ValueError, TypeError) as exc:

@@ -46,7 +46,8 @@ def mlp(in_dim: int, hidden: Sequence[int], out_dim: int) -> nn.Sequential:
 
 
 class Actor(nn.Module):
-    """pi(h) = tanh(z(h)); the update rule also reads z to keep the actor out of tanh saturation."""
+    """pi(h) = tanh(z(h)); the update rule also reads z to keep the actor out of tanh saturation. ``out_dim``
+    (default act_dim) sizes z: a Gaussian policy reads its mean and log-std from 2 act_dim outputs."""
 
     def preactivation_on(self, window: Window) -> torch.Tensor:
         raise NotImplementedError
@@ -77,9 +78,9 @@ class Critic(nn.Module):
 class MLPActor(Actor):
     """pi(o_t): the current observation only (DDPG, TD3); tanh keeps actions in [-1, 1]."""
 
-    def __init__(self, obs_dim: int, act_dim: int, hidden: Sequence[int]) -> None:
+    def __init__(self, obs_dim: int, act_dim: int, hidden: Sequence[int], out_dim: int | None = None) -> None:
         super().__init__()
-        self.body = mlp(obs_dim, hidden, act_dim)
+        self.body = mlp(obs_dim, hidden, out_dim or act_dim)
 
     def preactivation_on(self, window: Window) -> torch.Tensor:
         return self.body(window.now)
@@ -102,10 +103,11 @@ class MLPCritic(Critic):
 class RecurrentActor(Actor):
     """pi(h_t) with a one-way LSTM over the whole (o, a_prev) history (RDPG, RTD3)."""
 
-    def __init__(self, obs_dim: int, act_dim: int, lstm_hidden: int, lstm_layers: int, hidden: Sequence[int]) -> None:
+    def __init__(self, obs_dim: int, act_dim: int, lstm_hidden: int, lstm_layers: int, hidden: Sequence[int],
+                 out_dim: int | None = None) -> None:
         super().__init__()
         self.encoder = MaskedLSTM(obs_dim + act_dim, lstm_hidden, lstm_layers, bidirectional=False)
-        self.head = mlp(self.encoder.out_dim, hidden, act_dim)
+        self.head = mlp(self.encoder.out_dim, hidden, out_dim or act_dim)
 
     def preactivation_on(self, window: Window) -> torch.Tensor:
         return self.head(self.encoder.summarize(window.lstm_input(0), window))
@@ -149,11 +151,12 @@ class BLPNActor(Actor):
     """BLPN actor: input block -> fully connected middle block -> tanh output."""
 
     def __init__(
-        self, obs_dim: int, act_dim: int, o1_dim: int, o1_hidden: int, lstm_hidden: int, lstm_layers: int, hidden: Sequence[int]
+        self, obs_dim: int, act_dim: int, o1_dim: int, o1_hidden: int, lstm_hidden: int, lstm_layers: int, hidden: Sequence[int],
+        out_dim: int | None = None,
     ) -> None:
         super().__init__()
         self.inputs = BLPNInput(obs_dim, act_dim, o1_dim, o1_hidden, lstm_hidden, lstm_layers)
-        self.head = mlp(self.inputs.out_dim, hidden, act_dim)
+        self.head = mlp(self.inputs.out_dim, hidden, out_dim or act_dim)
 
     def preactivation_on(self, window: Window) -> torch.Tensor:
         return self.head(self.inputs(window))
@@ -173,22 +176,24 @@ class BLPNCritic(Critic):
         return self.inputs(window)
 
 
-#: Actor and critic builders ``(config, obs_dim, act_dim) -> network`` by ``AgentConfig.network``.
-ACTORS: Registry[Callable[[AgentConfig, int, int], Actor]] = Registry("network", NetworkKind)
+#: Actor builders ``(config, obs_dim, act_dim, out_dim) -> actor`` and critic builders ``(config, obs_dim,
+#: act_dim) -> critic`` by ``AgentConfig.network``.
+ACTORS: Registry[Callable[[AgentConfig, int, int, int | None], Actor]] = Registry("network", NetworkKind)
 CRITICS: Registry[Callable[[AgentConfig, int, int], Critic]] = Registry("network", NetworkKind)
-ACTORS.add("mlp", lambda c, obs, act: MLPActor(obs, act, c.hidden))
+ACTORS.add("mlp", lambda c, obs, act, out: MLPActor(obs, act, c.hidden, out))
 CRITICS.add("mlp", lambda c, obs, act: MLPCritic(obs, act, c.hidden))
-ACTORS.add("lstm", lambda c, obs, act: RecurrentActor(obs, act, c.lstm_hidden, c.actor_lstm_layers, c.hidden))
+ACTORS.add("lstm", lambda c, obs, act, out: RecurrentActor(obs, act, c.lstm_hidden, c.actor_lstm_layers, c.hidden,
+                                                            out))
 CRITICS.add("lstm", lambda c, obs, act: RecurrentCritic(obs, act, c.lstm_hidden, c.critic_lstm_layers, c.hidden))
-ACTORS.add("blpn", lambda c, obs, act: BLPNActor(obs, act, c.o1_dim, c.o1_hidden, c.lstm_hidden,
-                                                 c.actor_lstm_layers, c.hidden))
+ACTORS.add("blpn", lambda c, obs, act, out: BLPNActor(obs, act, c.o1_dim, c.o1_hidden, c.lstm_hidden,
+                                                      c.actor_lstm_layers, c.hidden, out))
 CRITICS.add("blpn", lambda c, obs, act: BLPNCritic(obs, act, c.o1_dim, c.o1_hidden, c.lstm_hidden,
                                                    c.critic_lstm_layers, c.hidden))
 
 
-def build_actor(config: AgentConfig, obs_dim: int, act_dim: int) -> Actor:
-    """The actor that ``config.network`` names, sized by the config."""
-    return ACTORS.get(config.network)(config, obs_dim, act_dim)
+def build_actor(config: AgentConfig, obs_dim: int, act_dim: int, out_dim: int | None = None) -> Actor:
+    """The actor that ``config.network`` names, sized by the config, with ``out_dim`` outputs (default act_dim)."""
+    return ACTORS.get(config.network)(config, obs_dim, act_dim, out_dim)
 
 
 def build_critic(config: AgentConfig, obs_dim: int, act_dim: int) -> Critic:

@@ -31,6 +31,7 @@ import torch.nn.functional as F
 from torch import nn
 
 from redcrl_jsbsim.agent.config import AgentConfig, LossKind, OptimizerKind
+from redcrl_jsbsim.agent.learner import Learner, UpdateResult
 from redcrl_jsbsim.agent.networks import Actor, Critic, build_actor, build_critic
 from redcrl_jsbsim.agent.registry import Registry
 from redcrl_jsbsim.agent.sequence import Window
@@ -50,17 +51,6 @@ class TensorBatch(NamedTuple):
     next_mask: torch.Tensor
     terminated: torch.Tensor
     weights: torch.Tensor
-
-
-class UpdateResult(NamedTuple):
-    """What one update tells the buffer and the logs."""
-
-    td_abs: np.ndarray
-    """|y - Q| per sampled transition (mean over the critics), for priority updates."""
-    critic_loss: float
-    actor_loss: float | None
-    """None on the critic-only updates between delayed actor updates."""
-    q_mean: float
 
 
 def to_tensors(batch: Any, device: torch.device) -> TensorBatch:
@@ -131,7 +121,7 @@ def _load_optimizer(optimizer: torch.optim.Optimizer, state: dict[str, Any]) -> 
         group.update(_IMPLEMENTATION)
 
 
-class TD3:
+class TD3(Learner):
     """Actor, ``n_critics`` critics, their targets and optimisers, and the update step."""
 
     def __init__(self, actor: Actor, critics: Sequence[Critic], config: AgentConfig,
@@ -165,6 +155,10 @@ class TD3:
         actor = build_actor(config, obs_dim, act_dim)
         return cls(actor, [build_critic(config, obs_dim, act_dim) for _ in range(config.n_critics)], config, device,
                    seed)
+
+    def action(self, window: Window, rng: np.random.Generator | None = None) -> torch.Tensor:
+        """pi(h) = tanh(z(h)), deterministic (exploration noise is the agent's)."""
+        return torch.tanh(self.actor.preactivation_on(window))
 
     # -- targets and errors ---------------------------------------------------------
     @torch.no_grad()
@@ -250,6 +244,14 @@ class TD3:
             "actor_optimizer": self.actor_optimizer.state_dict(), "critic_optimizer": self.critic_optimizer.state_dict(),
             "generator": self.generator.get_state(), "generator_device": self.device.type, "updates": self.updates,
         }
+
+    def load_networks(self, actor: dict[str, Any], learner_state: dict[str, Any] | None) -> None:
+        self.actor.load_state_dict(actor)
+        self.actor_target.load_state_dict(actor)
+        if learner_state is not None:
+            self.critics.load_state_dict(learner_state["critics"])
+            self.critics_target.load_state_dict(learner_state["critics_target"])
+            self.actor_target.load_state_dict(learner_state["actor_target"])
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
         self.actor.load_state_dict(state["actor"])

@@ -20,15 +20,15 @@ from typing import TYPE_CHECKING, Any
 
 from redcrl_jsbsim.agent.checkpoint import POLICY_FORMAT, load_checkpoint, resolve
 from redcrl_jsbsim.agent.config import AgentConfig
-from redcrl_jsbsim.agent.td3 import TD3
+from redcrl_jsbsim.agent.learner import Learner
 from redcrl_jsbsim.errors import ConfigError
 
 if TYPE_CHECKING:
     from redcrl_jsbsim.runner.training import Trainer
 
-SHAPE_FIELDS = ("network", "history_len", "o1_dim", "hidden", "lstm_hidden", "actor_lstm_layers",
+SHAPE_FIELDS = ("learner", "network", "history_len", "o1_dim", "hidden", "lstm_hidden", "actor_lstm_layers",
                 "critic_lstm_layers", "o1_hidden", "n_critics")
-"""The AgentConfig fields that decide the networks' shapes."""
+"""The AgentConfig fields that decide the networks' shapes (a file without one has its default)."""
 REPLAY_FIELDS = ("replay", "buffer_size", "n_step", "gamma")
 """The further fields a copied replay buffer must agree on: its sampler and size, and how its stored n-step
 returns were summed (the window is ``history_len``, a shape field)."""
@@ -58,27 +58,18 @@ def warm_start(trainer: Trainer, source: str | Path, with_replay: bool = False) 
 
 def _check_fields(state: dict[str, Any], config: AgentConfig, file: Path, fields: tuple[str, ...]) -> None:
     theirs = state["config"] if isinstance(state["config"], dict) else {}
-    ours = config.to_dict()
+    ours, defaults = config.to_dict(), AgentConfig().to_dict()
     for field in fields:
-        if theirs.get(field) != ours[field]:
+        if (value := theirs.get(field, defaults[field])) != ours[field]:
             raise ConfigError(file, f"config.{field}", f"{ours[field]!r} as in the new run (the networks and a "
-                                                       f"copied buffer must fit it), got {theirs.get(field)!r}")
+                                                       f"copied buffer must fit it), got {value!r}")
 
 
-def _load_networks(learner: TD3, state: dict[str, Any], file: Path) -> None:
+def _load_networks(learner: Learner, state: dict[str, Any], file: Path) -> None:
     try:
         if state["format"] == POLICY_FORMAT:
-            _load_actor(learner, state["actor"])
+            learner.load_networks(state["actor"], None)
         else:
-            weights: dict[str, Any] = state["agent"]["learner"]
-            _load_actor(learner, weights["actor"])
-            learner.critics.load_state_dict(weights["critics"])
-            learner.critics_target.load_state_dict(weights["critics_target"])
-            learner.actor_target.load_state_dict(weights["actor_target"])
+            learner.load_networks(state["agent"]["learner"]["actor"], state["agent"]["learner"])
     except (KeyError, TypeError, RuntimeError) as exc:
         raise ConfigError(file, "agent", f"network weights matching the file's config ({exc})") from None
-
-
-def _load_actor(learner: TD3, weights: dict[str, Any]) -> None:
-    learner.actor.load_state_dict(weights)
-    learner.actor_target.load_state_dict(weights)
