@@ -24,7 +24,7 @@ target_noise: 0.1
 target_noise_clip: 0.2
 batch_size: 512
 buffer_size: 100000
-alpha: 0.3
+priority_exponent: 0.3
 beta0: 0.1
 beta_increment: 1.0e-4
 mfte_weights: [0.3333333333333333, 0.3333333333333333, 0.3333333333333333]

@@ -104,8 +104,9 @@ class AgentConfig:
     buffer_size: int = 100_000
     """Transitions kept in the replay buffer; at most what fits in half of the machine's memory at
     ``REPLAY_BYTES_PER_STEP`` (256) bytes a step."""
-    alpha: float = 0.3
-    """Priority exponent of P(i) = p_i^alpha / sum p^alpha."""
+    priority_exponent: float = 0.3
+    """alpha of prioritized replay, P(i) = p_i^alpha / sum p^alpha (read from the old key ``alpha`` too,
+    :data:`RENAMED`)."""
     beta0: float = 1.0
     """Initial importance-sampling exponent, annealed to 1 [0.1]. 1: the sampling bias is corrected from the
     first update. At an update every 4 steps the authors' 0.1 reaches 1 only after ~60 episodes, and until
@@ -231,13 +232,22 @@ def _scalar(source: str | Path | None, name: str, kind: type, value: Any) -> Any
     raise ConfigError(source, name, f"{what}, got {value!r}")
 
 
+#: Old key -> its new name: config files, flags and checkpoints written before the rename still load.
+RENAMED = {"alpha": "priority_exponent"}
+
+
 def apply_overrides(config: AgentConfig, overrides: dict[str, Any], source: str | Path | None = None) -> AgentConfig:
-    """A copy of ``config`` with ``overrides`` applied, every key and value checked, then validated."""
+    """A copy of ``config`` with ``overrides`` applied (old keys under their :data:`RENAMED` names), every key
+    and value checked, then validated."""
     if not isinstance(overrides, dict):
         raise ConfigError(source, None, f"a mapping of hyper-parameter names to values, got {type(overrides).__name__}")
     known = {f.name for f in dataclasses.fields(AgentConfig)}
+    for old, new in RENAMED.items():
+        if old in overrides and new in overrides:
+            raise ConfigError(source, old, f"given once: {old!r} is the old name of {new!r}, which is given too")
     changes = {}
-    for name, value in overrides.items():
+    for key, value in overrides.items():
+        name = RENAMED.get(key, key)
         if name not in known:
             raise ConfigError(source, str(name), f"a known hyper-parameter ({', '.join(sorted(known))})")
         changes[name] = _coerce(source, name, value)
@@ -258,7 +268,7 @@ INT_RANGES: dict[str, tuple[int, int]] = {
 #: Float fields: (low, high, low is exclusive). All must be finite.
 FLOAT_RANGES: dict[str, tuple[float, float, bool]] = {
     "gamma": (0.0, 1.0, True), "tau": (0.0, 1.0, True), "csr": (0.0, 1.0, True),
-    "lr_actor": (0.0, 1.0, True), "lr_critic": (0.0, 1.0, True), "alpha": (0.0, 10.0, True),
+    "lr_actor": (0.0, 1.0, True), "lr_critic": (0.0, 1.0, True), "priority_exponent": (0.0, 10.0, True),
     "noise_decay": (0.0, 10.0, True), "target_noise": (0.0, 10.0, False), "target_noise_clip": (0.0, 10.0, False),
     "weight_decay": (0.0, 1.0, False), "preact_penalty": (0.0, 1e3, False), "max_grad_norm": (0.0, 1e6, False),
     "grad_clip_value": (0.0, 1e6, False),

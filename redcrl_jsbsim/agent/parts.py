@@ -29,7 +29,7 @@ def _sizes(config: AgentConfig, obs_dim: int, act_dim: int) -> dict:
 
 
 def _priorities(config: AgentConfig) -> dict:
-    return {"alpha": config.alpha, "beta0": config.beta0, "beta_increment": config.beta_increment}
+    return {"alpha": config.priority_exponent, "beta0": config.beta0, "beta_increment": config.beta_increment}
 
 
 REPLAYS.add("uniform", lambda c, obs, act: SequenceReplay(**_sizes(c, obs, act)))

@@ -16,6 +16,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from redcrl_jsbsim.agent.config import RENAMED, AgentConfig
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.runner.run_dir import CSV_FIELDS, RunDir
 from redcrl_jsbsim.runner.seeding import LEGACY_SCHEME, SCHEMES
@@ -79,10 +80,13 @@ def check_matches(config: dict[str, Any], source: Path, state: dict[str, Any], p
         raise ConfigError(path, "algo", f"{config['algo']!r} as in {source}, but the checkpoint is {state['algo']!r}")
     if state["run"]["seed"] != config["seed"]:
         raise ConfigError(path, "run.seed", f"{config['seed']} as in {source}, got {state['run']['seed']}")
+    ours = {RENAMED.get(key, key): value for key, value in config.items()}
+    defaults = AgentConfig().to_dict()  # a key config.yaml lacks was added since the run started: its default
     for key, value in state["config"].items():
-        if key not in config or config[key] != value:
+        key = RENAMED.get(key, key)
+        if key not in ours and key not in defaults or ours.get(key, defaults.get(key)) != value:
             raise ConfigError(source, key, f"{value!r} as in the checkpoint {path} (config.yaml was changed or the "
-                                           f"checkpoint comes from another run), got {config.get(key)!r}")
+                                           f"checkpoint comes from another run), got {ours.get(key)!r}")
 
 
 def read_episode_rows(run_dir: RunDir, episodes_done: int) -> list[dict[str, str]]:
