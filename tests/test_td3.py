@@ -13,6 +13,7 @@ from torch import nn
 
 from redcrl_jsbsim.agent.config import AgentConfig
 from redcrl_jsbsim.agent.networks import Actor, Critic, build_actor, build_critic
+from redcrl_jsbsim.agent.learner import clip_gradients
 from redcrl_jsbsim.agent.td3 import TD3, smoothed_action, td_target
 
 GAMMA = 0.9
@@ -202,5 +203,5 @@ def test_gradients_are_clipped_by_value_when_asked(clip_value, expected):
     params = list(agent.critics.parameters())
     for p, g in zip(params, (3.0, -4.0)):
         p.grad = torch.tensor(g)
-    agent._clip(params)
+    clip_gradients(params, agent.config)
     assert [float(p.grad) for p in params] == expected

@@ -93,3 +93,30 @@ class Learner(ABC):
     def load_actor(self, weights: dict[str, Any]) -> None:
         """The acting network alone (a policy file): enough to act, not to go on learning."""
         self.actor.load_state_dict(weights)
+
+
+def clip_gradients(params: list[nn.Parameter], config: AgentConfig) -> None:
+    """``grad_clip_value`` per element, then ``max_grad_norm`` over ``params`` (0 disables either)."""
+    if config.grad_clip_value > 0:
+        nn.utils.clip_grad_value_(params, config.grad_clip_value, foreach=True)
+    if config.max_grad_norm > 0:
+        nn.utils.clip_grad_norm_(params, config.max_grad_norm, foreach=True)
+
+
+def update_result(errors: list[torch.Tensor], scalars: list[torch.Tensor]) -> UpdateResult:
+    """The update's one read-back to the host: mean |TD| over the critics' ``errors`` and ``scalars`` =
+    (critic loss, mean Q[, actor loss])."""
+    td_abs = torch.stack([e.detach().abs() for e in errors]).mean(0)
+    host = torch.cat([td_abs, torch.stack(scalars)]).cpu().numpy()
+    n = td_abs.shape[0]
+    actor_loss = float(host[n + 2]) if len(scalars) == 3 else None
+    return UpdateResult(host[:n], float(host[n]), actor_loss, float(host[n + 1]))
+
+
+def restore_generator(learner: Learner, generator: torch.Generator, state: dict[str, Any]) -> None:
+    """``generator`` from a state's ``generator`` (after ``updates`` is restored); CPU and CUDA generator states
+    are different formats, so across devices it continues on a stream derived from the run."""
+    if state["generator_device"] == learner.device.type:
+        generator.set_state(state["generator"])
+    else:
+        generator.manual_seed(int(state["generator"][:8].sum()) + learner.updates)

@@ -31,7 +31,7 @@ import torch.nn.functional as F
 from torch import nn
 
 from redcrl_jsbsim.agent.config import AgentConfig, LossKind, OptimizerKind
-from redcrl_jsbsim.agent.learner import Learner, UpdateResult
+from redcrl_jsbsim.agent.learner import Learner, UpdateResult, clip_gradients, restore_generator, update_result
 from redcrl_jsbsim.agent.networks import Actor, Critic, build_actor, build_critic
 from redcrl_jsbsim.agent.registry import Registry
 from redcrl_jsbsim.agent.sequence import Window
@@ -197,7 +197,7 @@ class TD3(Learner):
         critic_loss = (b.weights * LOSSES.get(self.config.loss)(q, y, errors)).mean()
         self.critic_optimizer.zero_grad(set_to_none=True)
         critic_loss.backward()
-        self._clip(self._critic_params)
+        clip_gradients(self._critic_params, self.config)
         self.critic_optimizer.step()
         self.updates += 1
 
@@ -205,11 +205,7 @@ class TD3(Learner):
         if self.updates % self.config.policy_delay == 0:
             scalars.append(self._actor_step(window))
             soft_update(self._target_params, self._online_params, self.config.tau)
-        td_abs = torch.stack([e.detach().abs() for e in errors]).mean(0)
-        host = torch.cat([td_abs, torch.stack(scalars)]).cpu().numpy()  # the update's one read-back
-        n = td_abs.shape[0]
-        actor_loss = float(host[n + 2]) if len(scalars) == 3 else None
-        return UpdateResult(host[:n], float(host[n]), actor_loss, float(host[n + 1]))
+        return update_result(errors, scalars)
 
     def _actor_step(self, window: Window) -> torch.Tensor:
         """Deterministic policy gradient through the history (RDPG form): maximise Q_1(h, pi(h)).
@@ -225,15 +221,9 @@ class TD3(Learner):
         loss = -critic.q_from(features, torch.tanh(z)).mean() + self.config.preact_penalty * z.pow(2).mean()
         self.actor_optimizer.zero_grad(set_to_none=True)
         loss.backward(inputs=self._actor_params)
-        self._clip(self._actor_params)
+        clip_gradients(self._actor_params, self.config)
         self.actor_optimizer.step()
         return loss.detach()
-
-    def _clip(self, params: list[nn.Parameter]) -> None:
-        if self.config.grad_clip_value > 0:
-            nn.utils.clip_grad_value_(params, self.config.grad_clip_value, foreach=True)
-        if self.config.max_grad_norm > 0:
-            nn.utils.clip_grad_norm_(params, self.config.max_grad_norm, foreach=True)
 
     # -- persistence --------------------------------------------------------------
     def state_dict(self) -> dict[str, Any]:
@@ -261,7 +251,4 @@ class TD3(Learner):
         _load_optimizer(self.actor_optimizer, state["actor_optimizer"])
         _load_optimizer(self.critic_optimizer, state["critic_optimizer"])
         self.updates = int(state["updates"])
-        if state["generator_device"] == self.device.type:
-            self.generator.set_state(state["generator"])
-        else:  # CPU and CUDA generator states are different formats: continue on a stream derived from the run
-            self.generator.manual_seed(int(state["generator"][:8].sum()) + self.updates)
+        restore_generator(self, self.generator, state)
