@@ -28,6 +28,8 @@ EXPECTED = {  # preset: (actor, critics, policy delay, target smoothing, replay,
     "td3_amfer": (MLPActor, 2, 2, True, MFTEReplay, True, 1 / 3),
     "redcrl": (BLPNActor, 2, 2, True, MFTEReplay, True, 1 / 3),
     "redcrl_uniform": (BLPNActor, 2, 2, True, SequenceReplay, True, None),
+    "sac": (MLPActor, 2, 1, False, SequenceReplay, False, None),
+    "sac_blpn": (BLPNActor, 2, 1, False, SequenceReplay, False, None),
 }
 
 
@@ -49,7 +51,7 @@ def test_presets_are_compositions_of_parts(algo: str) -> None:
 
 def test_unknown_preset_and_changed_algo_are_config_errors() -> None:
     with pytest.raises(ConfigError, match="algo: one of ddpg"):
-        make_config("sac")
+        make_config("nonesuch")
     with pytest.raises(ConfigError, match="algo"):
         make_config("td3", {"algo": "redcrl"})
 

@@ -20,7 +20,7 @@ from typing import Any, Literal
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.validate import is_real
 
-LearnerKind = Literal["td3"]
+LearnerKind = Literal["td3", "sac"]
 NetworkKind = Literal["mlp", "lstm", "blpn"]
 ReplayKind = Literal["uniform", "prioritized", "mfte"]
 CurriculumKind = Literal["adt", "fixed"]
@@ -58,7 +58,12 @@ class AgentConfig:
 
     # --- update rule (TD3; DDPG/RDPG = one critic, no delay, no smoothing) --------------
     learner: LearnerKind = "td3"
-    """The update rule (:data:`~redcrl_jsbsim.agent.learners.LEARNERS`): td3 (DDPG with ``n_critics: 1``)."""
+    """The update rule (:data:`~redcrl_jsbsim.agent.learners.LEARNERS`): td3 (DDPG with ``n_critics: 1``) or sac
+    (soft actor-critic, :mod:`redcrl_jsbsim.agent.sac`; docs/guide/sac.md)."""
+    init_temperature: float = 0.1
+    """SAC: the entropy temperature at the start (learned from there towards entropy -act_dim)."""
+    lr_temperature: float = 3e-4
+    """SAC: learning rate of the log-temperature."""
     n_critics: int = 2
     """2 = clipped double-Q (TD3); 1 = a single critic (DDPG)."""
     policy_delay: int = 2
@@ -268,7 +273,8 @@ INT_RANGES: dict[str, tuple[int, int]] = {
 #: Float fields: (low, high, low is exclusive). All must be finite.
 FLOAT_RANGES: dict[str, tuple[float, float, bool]] = {
     "gamma": (0.0, 1.0, True), "tau": (0.0, 1.0, True), "csr": (0.0, 1.0, True),
-    "lr_actor": (0.0, 1.0, True), "lr_critic": (0.0, 1.0, True), "priority_exponent": (0.0, 10.0, True),
+    "lr_actor": (0.0, 1.0, True), "lr_critic": (0.0, 1.0, True), "lr_temperature": (0.0, 1.0, True),
+    "init_temperature": (0.0, 100.0, True), "priority_exponent": (0.0, 10.0, True),
     "noise_decay": (0.0, 10.0, True), "target_noise": (0.0, 10.0, False), "target_noise_clip": (0.0, 10.0, False),
     "weight_decay": (0.0, 1.0, False), "preact_penalty": (0.0, 1e3, False), "max_grad_norm": (0.0, 1e6, False),
     "grad_clip_value": (0.0, 1e6, False),

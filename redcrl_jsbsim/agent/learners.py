@@ -6,7 +6,9 @@ from __future__ import annotations
 from redcrl_jsbsim.agent.config import LearnerKind
 from redcrl_jsbsim.agent.learner import Learner
 from redcrl_jsbsim.agent.registry import Registry
+from redcrl_jsbsim.agent.sac import SAC
 from redcrl_jsbsim.agent.td3 import TD3
 
 LEARNERS: Registry[type[Learner]] = Registry("learner", LearnerKind)
 LEARNERS.add("td3", TD3)
+LEARNERS.add("sac", SAC)

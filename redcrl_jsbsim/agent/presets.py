@@ -17,6 +17,8 @@ td3_blpn   BLPN       TD3                  uniform                     fixed
 td3_amfer  MLP        TD3                  MFTE: LV + DV + IV          ADT
 redcrl     BLPN       TD3                  MFTE: LV + DV + IV          ADT
 redcrl_u   BLPN       TD3                  uniform                     ADT
+sac        MLP        SAC                  uniform                     fixed
+sac_blpn   BLPN       SAC                  uniform                     fixed
 =========  =========  ===================  ==========================  ==========
 
 ``redcrl_u`` (``redcrl_uniform``) is a control, not one of the paper's algorithms: REDCRL with MFTE
@@ -40,6 +42,7 @@ from redcrl_jsbsim.errors import ConfigError
 _MLP = {"network": "mlp"}
 _DDPG_RULE = {"n_critics": 1, "policy_delay": 1, "target_noise": 0.0}
 _PLAIN = {"replay": "uniform", "curriculum": "fixed"}
+_SAC_RULE = {"policy_delay": 1, "target_noise": 0.0}  # SAC updates its actor every step, smooths by sampling
 
 PRESETS: dict[str, dict[str, Any]] = {
     "ddpg": {**_MLP, **_DDPG_RULE, **_PLAIN},
@@ -51,13 +54,15 @@ PRESETS: dict[str, dict[str, Any]] = {
     "td3_amfer": {**_MLP, "replay": "mfte", "curriculum": "adt"},
     "redcrl": {"network": "blpn", "replay": "mfte", "curriculum": "adt"},
     "redcrl_uniform": {"network": "blpn", "replay": "uniform", "curriculum": "adt"},
+    "sac": {"learner": "sac", **_MLP, **_SAC_RULE, **_PLAIN},
+    "sac_blpn": {"learner": "sac", "network": "blpn", **_SAC_RULE, **_PLAIN},
 }
 
 #: How tables and plots name each preset (the paper's spelling).
 DISPLAY_NAMES: dict[str, str] = {
     "ddpg": "DDPG", "td3": "TD3", "rdpg": "RDPG", "rtd3": "RTD3", "dcrl": "DCRL",
     "td3_blpn": "TD3+BLPN", "td3_amfer": "TD3+AMFER", "redcrl": "REDCRL",
-    "redcrl_uniform": "REDCRL (uniform replay)",
+    "redcrl_uniform": "REDCRL (uniform replay)", "sac": "SAC", "sac_blpn": "SAC+BLPN",
 }
 
 #: Table 5's ablation cases in the paper's order: (preset, has BLPN, has AMFER).
