@@ -64,6 +64,7 @@ nav:
       - Scenarios: guide/scenarios.md
       - Weather and sensors: guide/weather-and-sensors.md
       - Agents and presets: guide/agents.md
+      - SAC and adding a learner: guide/sac.md
       - Training, resume, workers and Ray: guide/training.md
       - Evaluation and the paper's tables: guide/evaluation.md
       - Playback to Tacview, CSV and MAVLink: guide/playback.md

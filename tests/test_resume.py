@@ -57,13 +57,18 @@ def new_run(tmp_path: Path, name: str, algo: str = "redcrl", seeding: int = SCHE
 
 
 def flat_state(trainer: Trainer) -> dict[str, torch.Tensor]:
-    learner = trainer.agent.learner
-    modules = {"actor": learner.actor, "critics": learner.critics, "actor_target": learner.actor_target,
-               "critics_target": learner.critics_target}
-    return {f"{m}.{k}": v for m, mod in modules.items() for k, v in mod.state_dict().items()}
+    """Every network's weights and every tensor the learner holds (SAC's log-temperature)."""
+    parts = vars(trainer.agent.learner).items()
+    tensors = {name: value.detach() for name, value in parts if isinstance(value, torch.Tensor)}
+    return tensors | {f"{m}.{k}": v for m, mod in parts if isinstance(mod, torch.nn.Module)
+                      for k, v in mod.state_dict().items()}
 
 
-@pytest.mark.parametrize("algo", ["redcrl", "td3"])
+SLOW = pytest.mark.slow  # SAC: 70 s (MLP) and 100 s (BLPN) on the 2-core machine
+
+
+@pytest.mark.parametrize("algo", ["redcrl", "td3", pytest.param("sac", marks=SLOW),
+                                  pytest.param("sac_blpn", marks=SLOW)])
 def test_next_updates_after_resume_equal_an_uninterrupted_run(tmp_path: Path, algo: str) -> None:
     straight, run_a = new_run(tmp_path, "a", algo)
     log_a = recorder(straight)

@@ -1,9 +1,9 @@
-"""SAC, the second learner: its squashed Gaussian's log-density, training (MLP and BLPN actors) with a
-learned temperature, an exact resume, and a policy file that load_policy and evaluate.py --checkpoint use."""
+"""SAC, the second learner: its squashed Gaussian's log-density, training with a learned temperature, and a
+policy file that load_policy and evaluate.py --checkpoint use. Its exact resume (MLP and BLPN actors) is
+tests/test_resume.py's (slow)."""
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
@@ -40,56 +40,22 @@ def new_run(tmp_path: Path, name: str, algo: str) -> tuple[Trainer, RunDir]:
     return trainer, run
 
 
-def recorder(trainer: Trainer) -> list[tuple]:
-    log: list[tuple] = []
-    trainer.update_hooks.append(
-        lambda n, r: log.append((n, r.critic_loss, r.actor_loss, r.q_mean, r.td_abs.tobytes())))
-    return log
-
-
 def flat(learner: SAC) -> dict[str, torch.Tensor]:
     modules = {"actor": learner.actor, "critics": learner.critics, "critics_target": learner.critics_target}
-    out = {f"{m}.{k}": v for m, mod in modules.items() for k, v in mod.state_dict().items()}
-    return {**out, "log_temperature": learner.log_temperature.detach()}
-
-
-@pytest.mark.slow  # 70 s (MLP) and 100 s (BLPN) on the 2-core machine
-@pytest.mark.parametrize("algo", ["sac", "sac_blpn"])
-def test_sac_trains_and_resumes_bit_for_bit(tmp_path: Path, algo: str) -> None:
-    straight, run_a = new_run(tmp_path, "a", algo)
-    assert isinstance(straight.agent.learner, SAC)
-    start = {k: v.clone() for k, v in flat(straight.agent.learner).items()}
-    log_a = recorder(straight)
-    train(straight, run_a, episodes=4, progress=False)
-
-    first, run_b = new_run(tmp_path, "b", algo)
-    log_b = recorder(first)
-    train(first, run_b, episodes=2, progress=False)
-    first.close()
-    resumed = Trainer.from_checkpoint(run_b.checkpoint_file, CPU, algo=algo)
-    log_resumed = recorder(resumed)
-    train(resumed, run_b, episodes=4, progress=False)
-
-    assert straight.env_steps >= 200 and len(log_resumed) >= 100
-    assert log_b + log_resumed == log_a  # bit for bit, update by update
-    a, b = flat(straight.agent.learner), flat(resumed.agent.learner)
-    assert a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
-    assert straight.agent.noise_rng.bit_generator.state == resumed.agent.noise_rng.bit_generator.state
-    ra, rb = straight.replay.state_dict(), resumed.replay.state_dict()
-    assert all(np.array_equal(ra[k], rb[k]) for k in ra)
-    # it learned: every network moved, the temperature left its start, the losses are finite
-    assert all(not torch.equal(start[k], a[k]) for k in a if k.endswith("weight"))
-    assert straight.agent.learner.temperature != pytest.approx(math.exp(start["log_temperature"].item()), abs=1e-4)
-    assert all(math.isfinite(r[1]) and (r[2] is None or math.isfinite(r[2])) for r in log_a)
-    for t in (straight, resumed):
-        t.close()
+    out = {f"{m}.{k}": v.clone() for m, mod in modules.items() for k, v in mod.state_dict().items()}
+    return {**out, "log_temperature": learner.log_temperature.detach().clone()}
 
 
 def test_sac_exports_a_policy_file_that_load_policy_and_evaluate_use(tmp_path: Path,
                                                                      capsys: pytest.CaptureFixture[str]) -> None:
+    """(The exact resume of both presets is tests/test_resume.py's, marked slow.)"""
     trainer, run = new_run(tmp_path, "run", "sac")
+    start = flat(trainer.agent.learner)
     train(trainer, run, episodes=1, progress=False)
     trainer.close()
+    learned = flat(trainer.agent.learner)  # it learned: every layer moved, and the temperature
+    assert trainer.updates > 30 and all(not torch.equal(start[k], learned[k]) for k in start if "weight" in k)
+    assert not torch.equal(start["log_temperature"], learned["log_temperature"])
     out = tmp_path / "sac.pt"
     card = export_policy(run.path, out)
     assert card["algo"] == "sac" and card["updates"] > 0
