@@ -28,7 +28,7 @@ from redcrl_jsbsim.agent.agent import Agent, resolve_device, set_cpu_threads
 from redcrl_jsbsim.agent.config import AgentConfig, apply_overrides
 from redcrl_jsbsim.agent.parts import build_replay
 from redcrl_jsbsim.agent.presets import PRESETS, make_config
-from redcrl_jsbsim.agent.replay.benchmark import fill, measure, window_copy_bytes
+from replay_measure import fill, measure, window_copy_bytes
 from redcrl_jsbsim.paths import PROJECT_ROOT
 
 OBS, ACT = 11, 1

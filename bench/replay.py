@@ -16,7 +16,7 @@ import platform
 import numpy as np
 
 from redcrl_jsbsim.agent.config import AgentConfig
-from redcrl_jsbsim.agent.replay.benchmark import measure, window_copy_bytes
+from replay_measure import measure, window_copy_bytes
 
 TARGET_MS = 5.0
 

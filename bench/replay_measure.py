@@ -1,4 +1,4 @@
-"""Replay speed and memory figures, shared by ``bench/replay.py`` and ``bench/agent.py``.
+"""Replay speed and memory figures, shared by ``bench/replay.py`` and ``bench/agent.py`` (a helper, not a benchmark).
 
 Times one training-loop iteration of the replay: ``sample(batch_size)`` (draw,
 IS weights, both history windows) followed by ``update_priorities`` with fresh TD
