@@ -111,7 +111,7 @@ def test_resume_refuses_what_does_not_belong_to_the_run(run_copy: Path, capsys: 
     elif case == "ckpt_bytes":
         RunDir(run).checkpoint_file.write_bytes(os.urandom(2000))
     before = tree_digest(run.parent)
-    extra = ["--algo", "sac"] if case == "wrong_flag" else []
+    extra = ["--algo", "a2c"] if case == "wrong_flag" else []
     code, err = call(["--resume", str(run), "--episodes", "2", "--no-progress", *extra], capsys)
     assert code == 2 and words in err, err
     assert tree_digest(run.parent) == before

@@ -35,7 +35,7 @@ def base(tmp_path: Path, *extra: str) -> list[str]:
 def test_bad_input_writes_nothing(tmp_path: Path, capsys: pytest.CaptureFixture[str], case: str) -> None:
     cfg = tmp_path / "cfg.yaml"
     argv = {
-        "unknown_algo_flag": ["--algo", "sac"],
+        "unknown_algo_flag": ["--algo", "a2c"],
         "unknown_algo_in_file": ["--config", str(cfg)],
         "unknown_hyper_parameter": ["--algo", "td3", "--config", str(cfg)],
         "wrong_type": ["--algo", "td3", "--set", "batch_size=big"],
@@ -48,13 +48,13 @@ def test_bad_input_writes_nothing(tmp_path: Path, capsys: pytest.CaptureFixture[
         # reward.gamma 1 and the agent told to take the scenario's gamma
         "undiscounted_shaping": ["--algo", "td3", "--scenario", "lrgde_pursuit", "--set", "gamma=null"],
     }[case]
-    cfg.write_text({"unknown_algo_in_file": "algo: sac\n", "unknown_hyper_parameter": "learning_rate: 0.1\n",
+    cfg.write_text({"unknown_algo_in_file": "algo: a2c\n", "unknown_hyper_parameter": "learning_rate: 0.1\n",
                     "broken_yaml": "batch_size: [1, 2\n"}.get(case, "{}\n"))
     before = tree_digest(tmp_path)
     code, err = run_train(base(tmp_path) + argv, capsys)
     assert code == 2
     assert "error" in err
-    expected = {"unknown_algo_flag": "invalid choice: 'sac'", "unknown_algo_in_file": "algo: one of ddpg",
+    expected = {"unknown_algo_flag": "invalid choice: 'a2c'", "unknown_algo_in_file": "algo: one of ddpg",
                 "unknown_hyper_parameter": "learning_rate: a known hyper-parameter", "wrong_type": "batch_size: a",
                 "bad_set_syntax": "--set: NAME=VALUE", "missing_config": "absent.yaml",
                 "broken_yaml": "valid YAML", "bad_scenario": "nope.yaml", "out_of_range": "--set: gamma: a number in (0, 1]",
