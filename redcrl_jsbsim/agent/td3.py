@@ -22,7 +22,7 @@ host once, at its end.
 from __future__ import annotations
 
 import copy
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -30,8 +30,10 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
-from redcrl_jsbsim.agent.config import AgentConfig
-from redcrl_jsbsim.agent.networks import Actor, Critic
+from redcrl_jsbsim.agent.config import AgentConfig, LossKind, OptimizerKind
+from redcrl_jsbsim.agent.learner import Learner, UpdateResult, clip_gradients, restore_generator, update_result
+from redcrl_jsbsim.agent.networks import Actor, Critic, build_actor, build_critic
+from redcrl_jsbsim.agent.registry import Registry
 from redcrl_jsbsim.agent.sequence import Window
 
 
@@ -49,17 +51,6 @@ class TensorBatch(NamedTuple):
     next_mask: torch.Tensor
     terminated: torch.Tensor
     weights: torch.Tensor
-
-
-class UpdateResult(NamedTuple):
-    """What one update tells the buffer and the logs."""
-
-    td_abs: np.ndarray
-    """|y - Q| per sampled transition (mean over the critics), for priority updates."""
-    critic_loss: float
-    actor_loss: float | None
-    """None on the critic-only updates between delayed actor updates."""
-    q_mean: float
 
 
 def to_tensors(batch: Any, device: torch.device) -> TensorBatch:
@@ -110,11 +101,17 @@ def soft_update(target: list[torch.Tensor], source: list[torch.Tensor], tau: flo
 _IMPLEMENTATION = {"fused": True, "foreach": None}
 
 
-def _optimizer(params: list[nn.Parameter], lr: float, config: AgentConfig) -> torch.optim.Optimizer:
-    if config.optimizer == "adamw":
-        return torch.optim.AdamW(params, lr=lr, weight_decay=config.weight_decay, amsgrad=config.amsgrad,
-                                 **_IMPLEMENTATION)
-    return torch.optim.Adam(params, lr=lr, amsgrad=config.amsgrad, **_IMPLEMENTATION)
+#: ``(params, lr, config) -> optimizer`` by ``AgentConfig.optimizer``.
+OPTIMIZERS: Registry[Callable[[list[nn.Parameter], float, AgentConfig], torch.optim.Optimizer]] = Registry(
+    "optimizer", OptimizerKind)
+OPTIMIZERS.add("adam", lambda params, lr, c: torch.optim.Adam(params, lr=lr, amsgrad=c.amsgrad, **_IMPLEMENTATION))
+OPTIMIZERS.add("adamw", lambda params, lr, c: torch.optim.AdamW(params, lr=lr, weight_decay=c.weight_decay,
+                                                                amsgrad=c.amsgrad, **_IMPLEMENTATION))
+#: ``(q per critic, y, q - y per critic) -> per-sample critic loss`` by ``AgentConfig.loss``.
+LOSSES: Registry[Callable[[list[torch.Tensor], torch.Tensor, list[torch.Tensor]], torch.Tensor]] = Registry(
+    "loss", LossKind)
+LOSSES.add("mse", lambda q, y, errors: sum(e.pow(2) for e in errors))
+LOSSES.add("huber", lambda q, y, errors: sum(F.huber_loss(qi, y, reduction="none") for qi in q))
 
 
 def _load_optimizer(optimizer: torch.optim.Optimizer, state: dict[str, Any]) -> None:
@@ -124,7 +121,7 @@ def _load_optimizer(optimizer: torch.optim.Optimizer, state: dict[str, Any]) -> 
         group.update(_IMPLEMENTATION)
 
 
-class TD3:
+class TD3(Learner):
     """Actor, ``n_critics`` critics, their targets and optimisers, and the update step."""
 
     def __init__(self, actor: Actor, critics: Sequence[Critic], config: AgentConfig,
@@ -144,11 +141,24 @@ class TD3:
         self._critic_params = list(self.critics.parameters())
         self._target_params = list(self.actor_target.parameters()) + list(self.critics_target.parameters())
         self._online_params = self._actor_params + self._critic_params
-        self.actor_optimizer = _optimizer(self._actor_params, config.lr_actor, config)
-        self.critic_optimizer = _optimizer(self._critic_params, config.lr_critic, config)
+        optimizer = OPTIMIZERS.get(config.optimizer)
+        self.actor_optimizer = optimizer(self._actor_params, config.lr_actor, config)
+        self.critic_optimizer = optimizer(self._critic_params, config.lr_critic, config)
         self.generator = torch.Generator(device=device)
         self.generator.manual_seed(seed)
         self.updates = 0
+
+    @classmethod
+    def build(cls, config: AgentConfig, obs_dim: int, act_dim: int, device: torch.device, seed: int) -> TD3:
+        """The actor and ``n_critics`` critics ``config.network`` names (drawing their init from torch's global
+        RNG, in that order), and the learner over them."""
+        actor = build_actor(config, obs_dim, act_dim)
+        return cls(actor, [build_critic(config, obs_dim, act_dim) for _ in range(config.n_critics)], config, device,
+                   seed)
+
+    def action(self, window: Window, rng: np.random.Generator | None = None) -> torch.Tensor:
+        """pi(h) = tanh(z(h)), deterministic (exploration noise is the agent's)."""
+        return torch.tanh(self.actor.preactivation_on(window))
 
     # -- targets and errors ---------------------------------------------------------
     @torch.no_grad()
@@ -184,14 +194,10 @@ class TD3:
         window = Window(b.obs_hist, b.act_hist, b.mask)
         q = self._q(window, b.action)
         errors = [qi - y for qi in q]
-        if self.config.loss == "huber":
-            per_sample = sum(F.huber_loss(qi, y, reduction="none") for qi in q)
-        else:
-            per_sample = sum(e.pow(2) for e in errors)
-        critic_loss = (b.weights * per_sample).mean()
+        critic_loss = (b.weights * LOSSES.get(self.config.loss)(q, y, errors)).mean()
         self.critic_optimizer.zero_grad(set_to_none=True)
         critic_loss.backward()
-        self._clip(self._critic_params)
+        clip_gradients(self._critic_params, self.config)
         self.critic_optimizer.step()
         self.updates += 1
 
@@ -199,11 +205,7 @@ class TD3:
         if self.updates % self.config.policy_delay == 0:
             scalars.append(self._actor_step(window))
             soft_update(self._target_params, self._online_params, self.config.tau)
-        td_abs = torch.stack([e.detach().abs() for e in errors]).mean(0)
-        host = torch.cat([td_abs, torch.stack(scalars)]).cpu().numpy()  # the update's one read-back
-        n = td_abs.shape[0]
-        actor_loss = float(host[n + 2]) if len(scalars) == 3 else None
-        return UpdateResult(host[:n], float(host[n]), actor_loss, float(host[n + 1]))
+        return update_result(errors, scalars)
 
     def _actor_step(self, window: Window) -> torch.Tensor:
         """Deterministic policy gradient through the history (RDPG form): maximise Q_1(h, pi(h)).
@@ -219,15 +221,9 @@ class TD3:
         loss = -critic.q_from(features, torch.tanh(z)).mean() + self.config.preact_penalty * z.pow(2).mean()
         self.actor_optimizer.zero_grad(set_to_none=True)
         loss.backward(inputs=self._actor_params)
-        self._clip(self._actor_params)
+        clip_gradients(self._actor_params, self.config)
         self.actor_optimizer.step()
         return loss.detach()
-
-    def _clip(self, params: list[nn.Parameter]) -> None:
-        if self.config.grad_clip_value > 0:
-            nn.utils.clip_grad_value_(params, self.config.grad_clip_value, foreach=True)
-        if self.config.max_grad_norm > 0:
-            nn.utils.clip_grad_norm_(params, self.config.max_grad_norm, foreach=True)
 
     # -- persistence --------------------------------------------------------------
     def state_dict(self) -> dict[str, Any]:
@@ -239,6 +235,14 @@ class TD3:
             "generator": self.generator.get_state(), "generator_device": self.device.type, "updates": self.updates,
         }
 
+    def load_networks(self, actor: dict[str, Any], learner_state: dict[str, Any] | None) -> None:
+        self.actor.load_state_dict(actor)
+        self.actor_target.load_state_dict(actor)
+        if learner_state is not None:
+            self.critics.load_state_dict(learner_state["critics"])
+            self.critics_target.load_state_dict(learner_state["critics_target"])
+            self.actor_target.load_state_dict(learner_state["actor_target"])
+
     def load_state_dict(self, state: dict[str, Any]) -> None:
         self.actor.load_state_dict(state["actor"])
         self.critics.load_state_dict(state["critics"])
@@ -247,7 +251,4 @@ class TD3:
         _load_optimizer(self.actor_optimizer, state["actor_optimizer"])
         _load_optimizer(self.critic_optimizer, state["critic_optimizer"])
         self.updates = int(state["updates"])
-        if state["generator_device"] == self.device.type:
-            self.generator.set_state(state["generator"])
-        else:  # CPU and CUDA generator states are different formats: continue on a stream derived from the run
-            self.generator.manual_seed(int(state["generator"][:8].sum()) + self.updates)
+        restore_generator(self, self.generator, state)
