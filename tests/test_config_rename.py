@@ -29,8 +29,8 @@ def test_old_and_new_key_together_is_an_error() -> None:
 def test_resume_of_a_run_started_before_the_rename() -> None:
     """config.yaml has ``alpha`` and lacks later fields; the checkpoint a resumed run wrote has the new keys."""
     old_yaml = {k: v for k, v in AgentConfig().to_dict().items() if k not in ("priority_exponent", "learner")}
-    old_yaml |= {"alpha": 0.3, "algo": "redcrl", "seed": 0}
-    state = {"algo": "redcrl", "run": {"seed": 0}, "config": AgentConfig().to_dict()}
+    old_yaml |= {"alpha": 0.3, "algo": "redcrl", "seed": 0, "scenario": "lrgde_quick"}
+    state = {"algo": "redcrl", "run": {"seed": 0, "scenario": "lrgde_quick"}, "config": AgentConfig().to_dict()}
     check_matches(old_yaml, Path("config.yaml"), state, Path("latest.pt"))
     check_matches(old_yaml, Path("config.yaml"), {**state, "config": {**old_yaml}}, Path("latest.pt"))
     for changed in ({"priority_exponent": 0.5}, {"learner": "other"}, {"unknown_key": 1}):
