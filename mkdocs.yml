@@ -64,6 +64,7 @@ nav:
       - Scenarios: guide/scenarios.md
       - Weather and sensors: guide/weather-and-sensors.md
       - Agents and presets: guide/agents.md
+      - SAC and adding a learner: guide/sac.md
       - Training, resume, workers and Ray: guide/training.md
       - Validation, the best policy, early stopping: guide/validation.md
       - Evaluation and the paper's tables: guide/evaluation.md
@@ -72,6 +73,7 @@ nav:
       - Shipped policies: guide/policies.md
       - Policy cards: policy-cards.md
       - Bad input, crashes and interrupts: guide/guarantees.md
+      - Stopping, locks and storage: guide/stopping-and-storage.md
       - Installing: guide/install.md
   - Results:
       - lrgde_quick comparison: results/index.md

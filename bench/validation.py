@@ -29,7 +29,7 @@ from tqdm import tqdm
 
 from redcrl_jsbsim.agent.agent import set_cpu_threads
 from redcrl_jsbsim.agent.presets import make_config
-from redcrl_jsbsim.agent.replay.benchmark import fill
+from replay_measure import fill
 from redcrl_jsbsim.runner.training import Trainer
 from redcrl_jsbsim.runner.validators import local_validator, usable_cores, validation_job
 

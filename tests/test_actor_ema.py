@@ -11,7 +11,6 @@ import torch
 from redcrl_jsbsim.agent.agent import Agent
 from redcrl_jsbsim.agent.parts import build_replay
 from redcrl_jsbsim.agent.presets import make_config
-from redcrl_jsbsim.agent.replay.benchmark import fill
 from redcrl_jsbsim.policy import export_policy, load_policy
 from redcrl_jsbsim.runner.run_dir import RunDir
 from redcrl_jsbsim.runner.training import Trainer, train
@@ -26,7 +25,9 @@ def _agent(tau: float) -> tuple[Agent, list]:
     agent = Agent(config, OBS, ACT, CPU, seed=0)
     replay = build_replay(config, OBS, ACT)
     rng = np.random.default_rng(0)
-    fill(replay, 300, 30, rng)
+    for t in range(300):  # episodes of 30 synthetic steps
+        replay.add(rng.standard_normal(OBS).astype(np.float32), rng.uniform(-1, 1, ACT).astype(np.float32),
+                   float(rng.normal()), rng.standard_normal(OBS).astype(np.float32), (t + 1) % 30 == 0, False)
     return agent, [replay.sample(config.batch_size, rng) for _ in range(6)]
 
 

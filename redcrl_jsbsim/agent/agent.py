@@ -1,4 +1,5 @@
-"""The agent: TD3 learner + acting history + exploration noise, usable as an evaluation Policy.
+"""The agent: a learner (:class:`~redcrl_jsbsim.agent.learner.Learner`, the one ``config.learner`` names) +
+acting history + exploration noise, usable as an evaluation Policy.
 
 Acting builds its window with :class:`~redcrl_jsbsim.agent.history.ActingHistory`,
 the same code replay sampling uses, so the policy learns from exactly the
@@ -17,23 +18,26 @@ import torch
 from redcrl_jsbsim.agent.checkpoint import POLICY_FORMAT, load_checkpoint
 from redcrl_jsbsim.agent.config import AgentConfig, apply_overrides
 from redcrl_jsbsim.agent.history import ActingHistory
-from redcrl_jsbsim.agent.networks import build_actor, build_critic
+from redcrl_jsbsim.agent.learners import LEARNERS
 from redcrl_jsbsim.agent.parts import build_noise
-from redcrl_jsbsim.agent.td3 import TD3
 from redcrl_jsbsim.errors import ConfigError
+
+
+def _cuda() -> torch.device:
+    if not torch.cuda.is_available():
+        raise ConfigError(None, "--device", "cpu or auto: CUDA is not available on this machine")
+    return torch.device("cuda")
+
+
+_DEVICES = {"auto": lambda: torch.device("cuda" if torch.cuda.is_available() else "cpu"),
+            "cpu": lambda: torch.device("cpu"), "cuda": _cuda}
 
 
 def resolve_device(name: str) -> torch.device:
     """``auto`` = CUDA when present, else CPU; ``cuda`` without a GPU is a ConfigError."""
-    if name == "auto":
-        return torch.device("cuda" if torch.cuda.is_available() else "cpu")
-    if name == "cpu":
-        return torch.device("cpu")
-    if name == "cuda":
-        if not torch.cuda.is_available():
-            raise ConfigError(None, "--device", "cpu or auto: CUDA is not available on this machine")
-        return torch.device("cuda")
-    raise ConfigError(None, "--device", f"auto, cpu or cuda, got {name!r}")
+    if name not in _DEVICES:
+        raise ConfigError(None, "--device", f"auto, cpu or cuda, got {name!r}")
+    return _DEVICES[name]()
 
 
 def set_cpu_threads(config: AgentConfig, device: torch.device) -> None:
@@ -59,9 +63,7 @@ class Agent:
         # disturbs whatever else seeded torch.
         with torch.random.fork_rng(devices=[]):
             torch.manual_seed(int(init_seed))
-            actor = build_actor(config, obs_dim, act_dim)
-            critics = [build_critic(config, obs_dim, act_dim) for _ in range(config.n_critics)]
-        self.learner = TD3(actor, critics, config, device, seed=int(learner_seed))
+            self.learner = LEARNERS.get(config.learner).build(config, obs_dim, act_dim, device, int(learner_seed))
         self.history = ActingHistory(config.window, obs_dim, act_dim)
         self.noise = build_noise(config, act_dim)
         self.noise_rng = np.random.default_rng(int(noise_seed))
@@ -83,22 +85,17 @@ class Agent:
         else:
             self.history.reset(obs)
             self._started = True
-        action = self.policy_action(*self.history.window())
         if self.explore:
-            action = np.clip(action + self.noise.sample(self.noise_rng), -1.0, 1.0).astype(np.float32)
+            action = self.learner.act(*self.history.window(), self.noise, self.noise_rng)
+        else:
+            action = self.policy_action(*self.history.window())
         self._last_action = action
         return action
 
     def policy_action(self, obs_hist: np.ndarray, act_hist: np.ndarray, mask: np.ndarray) -> np.ndarray:
-        """The actor's deterministic action for one window (L, .) -- the decision AIT measures. Exploring
-        (training) it is the online actor, else the learner's ``eval_actor`` (the EMA actor when on)."""
-        d = self.device
-        actor = self.learner.actor if self.explore else self.learner.eval_actor
-        with torch.inference_mode():
-            a = actor(torch.as_tensor(obs_hist, device=d).unsqueeze(0),
-                                   torch.as_tensor(act_hist, device=d).unsqueeze(0),
-                                   torch.as_tensor(mask, device=d).unsqueeze(0))
-        return a[0].cpu().numpy()
+        """The actor's deterministic action for one window (L, .) -- the decision AIT measures (the learner's
+        ``eval_actor``: the EMA actor when ``actor_ema_tau`` > 0)."""
+        return self.learner.act(obs_hist, act_hist, mask)
 
     # -- persistence ----------------------------------------------------------------
     def state_dict(self) -> dict[str, Any]:
@@ -121,7 +118,7 @@ class Agent:
         policy_file = state["format"] == POLICY_FORMAT
         try:
             if policy_file:
-                agent.learner.load_eval_actor(state["actor"])
+                agent.learner.load_actor(state["actor"])
             else:
                 agent.load_state_dict(state["agent"])
         except (KeyError, RuntimeError, ValueError, TypeError) as exc:

@@ -10,7 +10,7 @@ for another observation size or algorithm -- is a
 
 from __future__ import annotations
 
-import os
+import math
 from pathlib import Path
 from typing import Any, BinaryIO
 
@@ -85,11 +85,11 @@ def best_or_resolved(path: str | Path) -> tuple[Path, bool]:
 
 
 def write_checkpoint(handle: BinaryIO, state: dict[str, Any], kind: str = FORMAT) -> None:
-    """Serialise ``state`` into an open binary file and fsync it.
+    """Serialise ``state`` into an open binary file.
 
     Callers pass this to :func:`redcrl_jsbsim.atomic.write_atomically`
-    (temp file + os.replace), so a checkpoint on disk is always complete; the
-    fsync makes the rename safe against a crash too. ``kind`` is FORMAT (a run's checkpoint) or
+    (temp file, fsync, os.replace, folder fsync), so a checkpoint on disk is always complete,
+    also after a power loss. ``kind`` is FORMAT (a run's checkpoint) or
     POLICY_FORMAT (a policy file).
     """
     required = POLICY_KEYS if kind == POLICY_FORMAT else REQUIRED_KEYS
@@ -97,8 +97,6 @@ def write_checkpoint(handle: BinaryIO, state: dict[str, Any], kind: str = FORMAT
     if missing:
         raise ValueError(f"checkpoint state lacks {missing}")
     torch.save(_encode({"format": kind, "version": VERSION, **state}), handle)
-    handle.flush()
-    os.fsync(handle.fileno())
 
 
 def load_checkpoint(path: str | Path, *, algo: str | None = None, obs_dim: int | None = None,
@@ -128,4 +126,27 @@ def load_checkpoint(path: str | Path, *, algo: str | None = None, obs_dim: int |
     for key, want in (("algo", algo), ("obs_dim", obs_dim), ("act_dim", act_dim)):
         if want is not None and raw[key] != want:
             raise ConfigError(file, key, f"{want!r} to match the environment/run, but the checkpoint has {raw[key]!r}")
+    where = _non_finite(raw, "")
+    if where is not None:
+        raise ConfigError(file, where.lstrip("."), "finite numbers (a damaged or tampered checkpoint), got NaN or inf")
     return _decode(raw)
+
+
+def _non_finite(value: Any, where: str) -> str | None:
+    """The path of the first NaN or infinity anywhere in a checkpoint's tree (None: all finite); training
+    never writes one, so one is damage, as a NaN in a scenario file would be."""
+    if isinstance(value, torch.Tensor):
+        return where if value.is_floating_point() and not bool(torch.isfinite(value).all()) else None
+    if isinstance(value, float):
+        return where if not math.isfinite(value) else None
+    if isinstance(value, dict):
+        items = value.items()
+    elif isinstance(value, (list, tuple)):
+        items = enumerate(value)
+    else:
+        return None
+    for key, item in items:
+        found = _non_finite(item, f"{where}.{key}" if not (isinstance(key, str) and key == _NDARRAY) else where)
+        if found is not None:
+            return found
+    return None

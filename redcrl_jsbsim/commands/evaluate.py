@@ -24,6 +24,7 @@ from typing import Any
 
 import gymnasium as gym
 
+from redcrl_jsbsim import stopping
 from redcrl_jsbsim.agent.agent import Agent, resolve_device, set_cpu_threads
 from redcrl_jsbsim.atomic import write_atomically
 from redcrl_jsbsim.cli import add_version, non_negative_int, positive_float, positive_int, process_entry, seed
@@ -41,8 +42,6 @@ from redcrl_jsbsim.runner.plots import plot_sweep
 from redcrl_jsbsim.runner.sweep import parse_range, parse_sweep, scenario_sweep, sweep_json, sweep_table, threat_sweep
 from redcrl_jsbsim.scenario.schema import MAX_THREATS
 from redcrl_jsbsim.validate import MAX_SEED, check_output_dir
-
-POLICIES = ("scripted", "pursuit", "random", "checkpoint")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -103,19 +102,27 @@ def reset_options(args: argparse.Namespace) -> dict[str, Any]:
     return options
 
 
+def _checkpoint_policy(args: argparse.Namespace, env: gym.Env) -> Policy:
+    if args.checkpoint is None:
+        raise ConfigError(None, "--checkpoint", "a checkpoint path for --policy checkpoint")
+    agent = Agent.from_checkpoint(args.checkpoint, resolve_device(args.device),
+                                  obs_dim=env.observation_space.shape[0], act_dim=env.action_space.shape[0])
+    set_cpu_threads(agent.config, agent.device)
+    return agent
+
+
+#: ``--policy`` name -> ``(args, env) -> policy``.
+POLICIES: dict[str, Callable[[argparse.Namespace, gym.Env], Policy]] = {
+    "scripted": lambda args, env: ScriptedGuidance.for_env(env),
+    "pursuit": lambda args, env: ScriptedGuidance.pursuit_for_env(env),
+    "random": lambda args, env: RandomPolicy(env.action_space, seed=args.seed),
+    "checkpoint": _checkpoint_policy,
+}
+
+
 def make_policy(args: argparse.Namespace, env: gym.Env) -> Policy:
-    if args.policy == "scripted":
-        return ScriptedGuidance.for_env(env)
-    if args.policy == "pursuit":
-        return ScriptedGuidance.pursuit_for_env(env)
-    if args.policy == "checkpoint":
-        if args.checkpoint is None:
-            raise ConfigError(None, "--checkpoint", "a checkpoint path for --policy checkpoint")
-        agent = Agent.from_checkpoint(args.checkpoint, resolve_device(args.device),
-                                      obs_dim=env.observation_space.shape[0], act_dim=env.action_space.shape[0])
-        set_cpu_threads(agent.config, agent.device)
-        return agent
-    return RandomPolicy(env.action_space, seed=args.seed)
+    """The policy ``--policy`` names, for ``env``."""
+    return POLICIES[args.policy](args, env)
 
 
 def recorders(directory: str) -> list[EpisodeObserver]:
@@ -270,10 +277,11 @@ def main(argv: list[str] | None = None) -> int:
     except WorkerFailure as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:  # SIGINT or SIGTERM: the results of the episodes that finished
         print(f"interrupted after {len(results)} episodes", file=sys.stderr)
-        if not results:
-            return 130
+        if results:
+            print(format_summary(summarize(results)))
+        return stopping.exit_status(exc)
     finally:
         if env is not None:
             env.close()

@@ -18,18 +18,20 @@ fails before its first checkpoint removes its directory again.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import shutil
-import signal
 import sys
 from pathlib import Path
 from typing import Any
 
+from redcrl_jsbsim import stopping
 from redcrl_jsbsim.agent.agent import resolve_device, set_cpu_threads
 from redcrl_jsbsim.agent.checkpoint import BEST_FILE, load_checkpoint
 from redcrl_jsbsim.agent.config import AgentConfig, apply_overrides, fill_absent
 from redcrl_jsbsim.agent.presets import PRESETS, make_config
 from redcrl_jsbsim.atomic import remove_stale_temps
-from redcrl_jsbsim.cli import add_version, non_negative_int, positive_float, positive_int, process_entry, seed
+from redcrl_jsbsim.cli import (add_version, describe_os_error, non_negative_int, positive_float, positive_int,
+                              process_entry, seed)
 from redcrl_jsbsim.commands.rollout_options import (
     add_rollout_arguments, attach_observers, backend_session, check_rollout_arguments, open_feed, open_validator,
 )
@@ -38,6 +40,7 @@ from redcrl_jsbsim.paths import CONFIGS_DIR, RUNS_DIR, named_file
 from redcrl_jsbsim.runner.metrics import training_metrics
 from redcrl_jsbsim.runner.resume import check_matches, check_run_fields, read_episode_rows, read_run_config
 from redcrl_jsbsim.runner.run_dir import RunDir, check_new_run_dir, default_run_dir
+from redcrl_jsbsim.runner.tb_events import trim_events
 from redcrl_jsbsim.runner.training import Trainer, train
 from redcrl_jsbsim.runner.validation import BEST_POLICY_FILE
 from redcrl_jsbsim.runner.warm_start import warm_start
@@ -151,7 +154,7 @@ def _hyper_parameters(mapping: dict[str, Any]) -> dict[str, Any]:
     return {k: v for k, v in mapping.items() if k not in RUN_KEYS}
 
 
-def _new_run(args: argparse.Namespace) -> tuple[Trainer, RunDir, int]:
+def _new_run(args: argparse.Namespace, held: contextlib.ExitStack) -> tuple[Trainer, RunDir, int]:
     if args.config:
         args.config = named_file(args.config, CONFIGS_DIR, "config files", (".yaml", ".yml", ".json"))
     file = read_config_file(args.config) if args.config else {}
@@ -173,10 +176,11 @@ def _new_run(args: argparse.Namespace) -> tuple[Trainer, RunDir, int]:
         path = path or default_run_dir(RUNS_DIR, config.algo, trainer.env.unwrapped.scenario.name, run["seed"])
         check_new_run_dir(path)
         run_dir = RunDir(path)
+        held.callback(run_dir.lock.release)
         resolved = {"algo": config.algo, "scenario": trainer.scenario, "episodes": run["episodes"],
                     "seed": run["seed"], "device": str(run["device"]),
                     **_warm_start_keys(trainer, run), **trainer.config.to_dict()}
-        run_dir.create(resolved)
+        run_dir.create(resolved, lock=True)
     except BaseException:
         trainer.close()
         raise
@@ -197,7 +201,7 @@ def _warm_start_keys(trainer: Trainer, run: dict[str, Any]) -> dict[str, Any]:
     return {"init_from": trainer.init_from, "init_replay": bool(run.get("init_replay"))}
 
 
-def _resumed_run(args: argparse.Namespace) -> tuple[Trainer, RunDir, int]:
+def _resumed_run(args: argparse.Namespace, held: contextlib.ExitStack) -> tuple[Trainer, RunDir, int]:
     changed = [f"--{k.replace('_', '-')}" for k in ("config", "scenario", "seed", "run_dir", "init_from",
                                                     "init_replay", *VALIDATION_FLAGS) if getattr(args, k) is not None]
     if args.overrides:
@@ -208,6 +212,7 @@ def _resumed_run(args: argparse.Namespace) -> tuple[Trainer, RunDir, int]:
     run_dir = RunDir(args.resume)
     stored = read_run_config(run_dir)
     config = fill_absent(stored)  # a run from before validation: it continues without
+    held.enter_context(run_dir.lock)  # one process per run directory, until this command ends
     if args.algo is not None and args.algo != config["algo"]:
         raise ConfigError(run_dir.config_file, "algo", f"{args.algo!r} as --algo says, but the run is {config['algo']!r}")
     episodes = args.episodes or config["episodes"]
@@ -236,6 +241,7 @@ def _resumed_run(args: argparse.Namespace) -> tuple[Trainer, RunDir, int]:
         if args.episodes or config != stored:
             run_dir.write_config({**config, "episodes": episodes})
         run_dir.rewrite_csv(rows[: trainer.episode])  # rows after the checkpoint are replayed
+        trim_events(run_dir.tb_dir, trainer.env_steps)  # and so are their TensorBoard points
     except BaseException:
         trainer.close()
         raise
@@ -250,16 +256,19 @@ def main(argv: list[str] | None = None) -> int:
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    with session:
-        return _train(args)
+    with session, contextlib.ExitStack() as held:
+        return _train(args, held)
 
 
-def _train(args: argparse.Namespace) -> int:
+def _train(args: argparse.Namespace, held: contextlib.ExitStack) -> int:
     try:
-        trainer, run_dir, episodes = _resumed_run(args) if args.resume else _new_run(args)
+        trainer, run_dir, episodes = _resumed_run(args, held) if args.resume else _new_run(args, held)
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    except OSError as exc:  # writing config.yaml, episodes.csv or the TensorBoard log failed
+        print(f"error: {describe_os_error(exc)}", file=sys.stderr)
+        return 1
     finished, previous = False, None
     try:
         attach_observers(trainer, run_dir, args)
@@ -274,23 +283,24 @@ def _train(args: argparse.Namespace) -> int:
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    except WorkerFailure as exc:
+    except (WorkerFailure, OSError) as exc:  # workers that kept dying; a write that failed (a full disk, ...)
         kept = run_dir.checkpoint_file.exists() or args.resume
-        print(f"error: {exc}; " + (f"the last checkpoint is {run_dir.checkpoint_file} (--resume {run_dir.path})"
-                                    if kept else f"no checkpoint yet, {run_dir.path} is removed"), file=sys.stderr)
+        what = describe_os_error(exc) if isinstance(exc, OSError) else exc
+        print(f"error: {what}; " + (f"the last checkpoint is {run_dir.checkpoint_file} (--resume {run_dir.path})"
+                                     if kept else f"no checkpoint yet, {run_dir.path} is removed"), file=sys.stderr)
         return 1
-    except KeyboardInterrupt:
-        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)  # a further Ctrl-C must not cut the clean-up
+    except KeyboardInterrupt as exc:
+        previous = stopping.ignore_stops()  # a further signal must not cut the clean-up
         kept = run_dir.checkpoint_file.exists() or args.resume
         print(f"aborted; the last checkpoint is {run_dir.checkpoint_file}" if kept else
               f"aborted before the first checkpoint; {run_dir.path} is removed", file=sys.stderr)
-        return 130
+        return stopping.exit_status(exc)
     finally:
         trainer.close()
         if not finished and not args.resume and not run_dir.checkpoint_file.exists():
             shutil.rmtree(run_dir.path, ignore_errors=True)  # a new run that failed before its first checkpoint
         if previous is not None:
-            signal.signal(signal.SIGINT, previous)
+            stopping.restore(previous)
     rows = run_dir.read_csv()
     m = training_metrics([r["success_reported"] == "1" for r in rows], trainer.config.dsr_window, trainer.config.csr)
     print(f"{status}: {m.episodes} episodes, {trainer.updates} updates, {trainer.wall_s / 60:.1f} min; "
@@ -302,7 +312,7 @@ def _train(args: argparse.Namespace) -> int:
               f"(episode {best['episode']}, validation SR {best['sr']:.1%} [{best['sr_low']:.1%}, "
               f"{best['sr_high']:.1%}])" + (f"; stopped early: {trainer.validation.stopped}"
                                             if trainer.validation.stopped else ""))
-    return 130 if status == "interrupted" else 0
+    return stopping.exit_status() if status == "interrupted" else 0
 
 
 cli = process_entry(main)

@@ -9,8 +9,8 @@ on the episode (a recorder naming its files by episode and seed) see the same ep
 A worker that dies (killed, out of memory, a crash in native code) is reported and replaced, and its episode
 is played again from its seed by the replacement, so the results are still those of the serial evaluation.
 An episode whose worker dies :data:`MAX_DEATHS` times raises :class:`~redcrl_jsbsim.errors.WorkerFailure`.
-Workers ignore Ctrl-C (it is the caller's), and leave as soon as the caller's end of their pipe closes, so
-none outlives the evaluation or the process that started it, even when that one is killed.
+Workers ignore SIGINT and SIGTERM (they are the caller's), and leave as soon as the caller's end of their pipe
+closes, so none outlives the evaluation or the process that started it, even when that one is killed.
 """
 
 from __future__ import annotations
@@ -18,7 +18,6 @@ from __future__ import annotations
 import multiprocessing as mp
 import os
 import queue
-import signal
 import sys
 import threading
 from collections.abc import Callable, Iterator, Sequence
@@ -30,6 +29,7 @@ import torch
 from tqdm import tqdm
 
 from redcrl_jsbsim.errors import WorkerFailure
+from redcrl_jsbsim.stopping import ignore_stops
 from redcrl_jsbsim.runner.piped_process import PipedProcess, build_or_leave, send_or_leave
 from redcrl_jsbsim.runner.rollout import EpisodeObserver, EpisodeResult, EpisodeStart, Policy, run_episode
 
@@ -41,7 +41,7 @@ Factories = tuple[Callable[[], gym.Env], Callable[[gym.Env], Policy], ObserverFa
 
 
 def _worker_main(factories: Factories, starts: Connection, results: Connection) -> None:
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    ignore_stops()  # SIGINT and SIGTERM are the parent's to handle; it ends its workers
     torch.set_num_threads(1)
     todo: queue.SimpleQueue[EpisodeStart] = queue.SimpleQueue()
 

@@ -9,6 +9,7 @@
     RUN_DIR/validation.csv     one row per validation (runner/validation.py)
     RUN_DIR/ckpt/best.pt       the best validated policy's checkpoint (no replay) and
     RUN_DIR/best_policy.pt     its policy file, with the validation in its model card
+    RUN_DIR/.lock              pid, host and command of the process using the run (redcrl_jsbsim.locking)
 
 Checks come before writes: :func:`check_new_run_dir` refuses a directory that
 cannot be created or already holds a run, before anything is written.
@@ -26,8 +27,9 @@ from typing import Any
 import yaml
 
 from redcrl_jsbsim.agent.checkpoint import checkpoint_path
-from redcrl_jsbsim.atomic import write_atomically
+from redcrl_jsbsim.atomic import append_durably, write_atomically
 from redcrl_jsbsim.errors import ConfigError
+from redcrl_jsbsim.locking import FolderLock
 from redcrl_jsbsim.safe_yaml import read_mapping
 
 CONFIG_FILE = "config.yaml"
@@ -74,13 +76,21 @@ class RunDir:
         self.tb_dir = self.path / TB_DIR
         self.checkpoint_file = checkpoint_path(self.path)
         self.episodes_log = CsvLog(self.csv_file, CSV_FIELDS)
+        self.lock = FolderLock(self.path)
+        """One process per run directory (:mod:`redcrl_jsbsim.locking`): train.py takes it (new run or ``--resume``)."""
 
-    def create(self, resolved: dict[str, Any]) -> None:
-        """Make the directory with its config and an empty CSV (header only)."""
+    def create(self, resolved: dict[str, Any], lock: bool = False) -> None:
+        """Make the directory (locked first with ``lock``: train.py), write its config and an empty CSV."""
         try:
             self.path.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
             raise ConfigError(self.path, "--run-dir", f"a directory that can be created ({exc.strerror})") from None
+        if lock:
+            self.lock.acquire()
+        if lock and self.config_file.exists():  # another process made a run here since the directory was checked
+            self.lock.release()
+            raise ConfigError(self.path, "--run-dir", "a new or empty directory (another process started a run "
+                                                      "in it; to continue a run use --resume)")
         self.write_config(resolved)
         self.rewrite_csv([])
 
@@ -101,7 +111,7 @@ class RunDir:
         self.episodes_log.rewrite(rows)
 
     def append_csv(self, row: dict[str, Any]) -> None:
-        """One finished episode; flushed at once so a crash loses at most the row being written."""
+        """One finished episode, appended whole and fsynced (a failed write leaves the file as it was)."""
         self.episodes_log.append(row)
 
 
@@ -132,8 +142,9 @@ class CsvLog:
         write_atomically(self.path, lambda f: f.write(data))
 
     def append(self, row: dict[str, Any]) -> None:
-        """One row, flushed at once (the header first when the file is new)."""
+        """One row, appended whole and fsynced (the header first when the file is new)."""
         if not self.path.is_file():
             self.rewrite([])
-        with open(self.path, "a", newline="", encoding="utf-8") as f:
-            csv.DictWriter(f, fieldnames=self.fields, lineterminator="\n").writerow(row)
+        buf = io.StringIO()
+        csv.DictWriter(buf, fieldnames=self.fields, lineterminator="\n").writerow(row)
+        append_durably(self.path, buf.getvalue().encode())

@@ -19,10 +19,10 @@ project goes through: the in-process learner is one of its observers (the record
 (:mod:`redcrl_jsbsim.runner.worker_feed`) replace :meth:`Trainer.run_episode` with whole episodes played
 elsewhere; :meth:`Trainer.finish_episode` books them the same way.
 
-Ctrl-C: the first one lets the current episode finish as it would have (at most
-the scenario's time limit; a few seconds of CPU), logs it and writes a
+Ctrl-C or SIGTERM (:mod:`redcrl_jsbsim.stopping`): the first one lets the current episode finish as it would
+have (at most the scenario's time limit; a few seconds of CPU), logs it and writes a
 checkpoint, so ``--resume`` continues exactly where an uninterrupted run would
-be. A second Ctrl-C aborts at once; the last checkpoint (written after the first
+be. A second signal aborts at once; the last checkpoint (written after the first
 episode and every ``checkpoint_every`` episodes) stays, and a resume replays the
 episodes after it, bit for bit as after a SIGKILL.
 """
@@ -48,13 +48,15 @@ from redcrl_jsbsim.agent.replay import MFTEReplay
 from redcrl_jsbsim.agent.replay.stage_switch import settle_successes
 from redcrl_jsbsim.agent.td3 import UpdateResult
 from redcrl_jsbsim.atomic import write_atomically
+from redcrl_jsbsim.stopping import Graceful
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.runner.in_process import InProcessLearning
 from redcrl_jsbsim.runner.rollout import EpisodeObserver, EpisodeResult, EpisodeStart, env_for, run_episode
 from redcrl_jsbsim.runner.resume import check_run_fields
 from redcrl_jsbsim.runner.run_dir import RunDir
 from redcrl_jsbsim.runner.seeding import SCHEME, agent_seeds, episode_seed, replay_seeds
-from redcrl_jsbsim.runner.train_log import EpisodeSummary, StopOnInterrupt, log_episode
+from redcrl_jsbsim.runner.tb_events import EventLog
+from redcrl_jsbsim.runner.train_log import EpisodeSummary, episode_scalars
 from redcrl_jsbsim.runner.validation import Validation, ValidationState
 from redcrl_jsbsim.runner.validators import Validator, local_validator
 
@@ -267,11 +269,9 @@ def train(trainer: Trainer, run: RunDir, episodes: int, progress: bool = True, m
     "interrupted" (a checkpoint is written in all four). Episodes come from ``feed`` (rollout workers) or, by
     default, from the trainer itself; validations (``validate_every`` > 0) are played by ``validator``, by default
     on this machine's spare cores (:func:`~redcrl_jsbsim.runner.validators.local_validator`)."""
-    from torch.utils.tensorboard import SummaryWriter
-
     feed = feed or trainer
     cfg = trainer.config
-    writer = SummaryWriter(str(run.tb_dir), purge_step=trainer.env_steps or None)
+    events = EventLog(run.tb_dir)
     bar = tqdm(total=episodes, initial=min(trainer.episode, episodes), desc=f"train {cfg.algo}", unit="ep",
                disable=not progress, dynamic_ncols=True)
     validation = None
@@ -282,9 +282,9 @@ def train(trainer: Trainer, run: RunDir, episodes: int, progress: bool = True, m
     status = "done"
     last_updates, last_wall = trainer.updates, trainer.wall_s
     try:
-        with StopOnInterrupt(trainer):
+        with Graceful(trainer, tqdm.write, "finishing this episode, then writing a checkpoint"):
             if validation is not None:
-                validation.step(writer)  # a resumed run plays the validation in flight at its checkpoint again
+                validation.step(events)  # a resumed run plays the validation in flight at its checkpoint again
             while trainer.episode < episodes and not trainer.validation.stopped:
                 if max_wall_s is not None and trainer.wall_s >= max_wall_s:
                     status = "out of time"
@@ -296,13 +296,13 @@ def train(trainer: Trainer, run: RunDir, episodes: int, progress: bool = True, m
                 run.append_csv(summary.row())
                 ups = (summary.updates - last_updates) / max(summary.wall_s - last_wall, 1e-9)
                 last_updates, last_wall = summary.updates, summary.wall_s
-                log_episode(writer, trainer, summary, ups)
+                events.write(episode_scalars(trainer, summary, ups), trainer.env_steps)
                 bar.update(1)
                 if trainer.stop_requested:
                     status = "interrupted"
                     break
                 if validation is not None:
-                    validation.step(writer)
+                    validation.step(events)
                 bar.set_postfix(DSR=f"{summary.dsr_reported:.2f}", stage=f"{summary.stage + 1}/"
                                 f"{trainer.curriculum.n_stages}", stage_DSR=f"{summary.dsr_stage:.2f}",
                                 ret=f"{summary.ret:.1f}", upd_s=f"{ups:.0f}",
@@ -312,11 +312,10 @@ def train(trainer: Trainer, run: RunDir, episodes: int, progress: bool = True, m
             if trainer.validation.stopped:
                 status = "early stop"
             elif validation is not None and status != "interrupted":
-                validation.finish(writer)
+                validation.finish(events)
         trainer.save(run.checkpoint_file)
     finally:
         if validation is not None:
             validation.close()
         bar.close()
-        writer.close()
     return status

@@ -38,6 +38,7 @@ from redcrl_jsbsim.policy import export_policy, read_card
 from redcrl_jsbsim.runner.evaluation import summarize
 from redcrl_jsbsim.runner.metrics import wilson_interval
 from redcrl_jsbsim.runner.run_dir import CsvLog, RunDir
+from redcrl_jsbsim.runner.tb_events import EventLog
 from redcrl_jsbsim.runner.validators import Validator, validation_job
 
 if TYPE_CHECKING:
@@ -112,18 +113,18 @@ class Validation:
         self._launch_s = 0.0
 
     # -- the loop's calls --------------------------------------------------------------
-    def step(self, writer: Any) -> None:
+    def step(self, events: EventLog) -> None:
         """At the start of a session and after every booked episode: apply the validation that is due, start
         the next one."""
         st, every, episode = self.state, self.trainer.config.validate_every, self.trainer.episode
         self._ensure_launched()  # the one in flight at the checkpoint: played again
         if st.pending is not None and episode >= st.pending["episode"] + every:
-            self._apply(writer, episode)
+            self._apply(events, episode)
         if not st.stopped and st.pending is None and episode > 0 and episode % every == 0 and not self._done(episode):
             self._start()
             self._ensure_launched()
 
-    def finish(self, writer: Any) -> None:
+    def finish(self, events: EventLog) -> None:
         """The end of the run: apply the one in flight, and validate the last snapshot unless it was."""
         for last in (False, True):
             if self.state.stopped:
@@ -132,7 +133,7 @@ class Validation:
                 self._start()
             if self.state.pending is not None:
                 self._ensure_launched()
-                self._apply(writer, self.trainer.episode)
+                self._apply(events, self.trainer.episode)
 
     def close(self) -> None:
         self.validator.close()
@@ -162,7 +163,7 @@ class Validation:
         self._launch_s = time.perf_counter() - started  # an in-process validation plays here
         t.wall_s += self._launch_s
 
-    def _apply(self, writer: Any, at: int) -> None:
+    def _apply(self, events: EventLog, at: int) -> None:
         st, t, cfg = self.state, self.trainer, self.trainer.config
         snap = st.pending
         assert snap is not None
@@ -192,10 +193,10 @@ class Validation:
         self.log.append({**{k: record[k] for k in FIELDS if k in record}, "wall_s": round(snap["wall_s"], 3),
                          **{r: s.reasons.get(r, 0) for r in FAILURES}, "best": int(improved), "applied_at": at,
                          "waited_s": round(waited, 3)})
-        for tag, value in (("success_rate", s.success_rate), ("sr_low", low), ("sr_high", high),
-                           ("mean_time_to_success_s", s.mean_time_to_success_s), ("best_sr", st.best["sr"]),
-                           ("snapshot_episode", snap["episode"])):
-            writer.add_scalar(f"eval/{tag}", value, t.env_steps)
+        events.write({f"eval/{tag}": value for tag, value in (
+            ("success_rate", s.success_rate), ("sr_low", low), ("sr_high", high),
+            ("mean_time_to_success_s", s.mean_time_to_success_s), ("best_sr", st.best["sr"]),
+            ("snapshot_episode", snap["episode"]))}, t.env_steps)
         tqdm.write(f"validation of episode {snap['episode']}: SR {s.success_rate:.1%} [{low:.1%}, {high:.1%}] over "
                    f"{s.episodes} episodes" + (" (best so far)" if improved else f" (best {st.best['sr']:.1%})"))
         if cfg.early_stop_sr is not None and s.success_rate >= cfg.early_stop_sr:

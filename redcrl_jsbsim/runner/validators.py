@@ -49,7 +49,7 @@ def validation_policy(config: dict[str, Any], actor: dict[str, np.ndarray], env:
     """A CPU agent acting deterministically with ``actor`` (picklable through functools.partial)."""
     agent = Agent(apply_overrides(AgentConfig(), config, "validation config"), env.observation_space.shape[0],
                   env.action_space.shape[0], torch.device("cpu"), seed=0)
-    agent.learner.load_eval_actor({k: torch.from_numpy(v) for k, v in actor.items()})
+    agent.learner.load_actor({k: torch.from_numpy(v) for k, v in actor.items()})
     return agent
 
 
