@@ -25,9 +25,11 @@ def _agent(tau: float) -> tuple[Agent, list]:
     agent = Agent(config, OBS, ACT, CPU, seed=0)
     replay = build_replay(config, OBS, ACT)
     rng = np.random.default_rng(0)
+    obs = rng.standard_normal(OBS).astype(np.float32)
     for t in range(300):  # episodes of 30 synthetic steps
-        replay.add(rng.standard_normal(OBS).astype(np.float32), rng.uniform(-1, 1, ACT).astype(np.float32),
-                   float(rng.normal()), rng.standard_normal(OBS).astype(np.float32), (t + 1) % 30 == 0, False)
+        end, next_obs = (t + 1) % 30 == 0, rng.standard_normal(OBS).astype(np.float32)
+        replay.add(obs, rng.uniform(-1, 1, ACT).astype(np.float32), float(rng.normal()), next_obs, end, False)
+        obs = rng.standard_normal(OBS).astype(np.float32) if end else next_obs
     return agent, [replay.sample(config.batch_size, rng) for _ in range(6)]
 
 

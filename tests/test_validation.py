@@ -108,10 +108,10 @@ def test_the_best_policy_loads_through_evaluate_and_load_policy(straight: Path,
 
 def test_the_best_rule_and_the_interval() -> None:
     rec = lambda sr, tts: {"sr": sr, "mean_time_to_success_s": tts}  # noqa: E731
-    assert better(rec(0.0, math.nan), None)
+    assert better(rec(0.0, None), None)
     assert better(rec(0.5, 9.0), rec(0.4, 1.0)) and not better(rec(0.4, 1.0), rec(0.5, 9.0))
     assert better(rec(0.5, 8.0), rec(0.5, 9.0)) and not better(rec(0.5, 9.0), rec(0.5, 9.0))
-    assert better(rec(0.0, math.nan), rec(0.0, math.nan)) is False  # no success twice: no new best
+    assert better(rec(0.0, None), rec(0.0, None)) is False  # no success twice: no new best
     for won, n in ((0, 4), (45, 50), (50, 50), (17, 100)):
         low, high = wilson_interval(won, n)
         p = won / n

@@ -56,12 +56,13 @@ TIMING_FIELDS = ("wall_s", "waited_s")
 
 
 def better(new: dict[str, Any], old: dict[str, Any] | None) -> bool:
-    """The best-policy rule: a higher SR, or the same SR with a shorter mean time to success."""
+    """The best-policy rule: a higher SR, or the same SR with a shorter mean time to success (None: no success;
+    records keep no NaN, which checkpoints refuse)."""
     if old is None:
         return True
     if new["sr"] != old["sr"]:
         return new["sr"] > old["sr"]
-    tts = lambda r: math.inf if math.isnan(r["mean_time_to_success_s"]) else r["mean_time_to_success_s"]  # noqa: E731
+    tts = lambda r: math.inf if r["mean_time_to_success_s"] is None else r["mean_time_to_success_s"]  # noqa: E731
     return tts(new) < tts(old)
 
 
@@ -176,10 +177,12 @@ class Validation:
         t.wall_s += time.perf_counter() - started  # the learner's wait is training wall time
         waited = time.perf_counter() - started + self._launch_s
         low, high = wilson_interval(s.successes, s.episodes)
+        tts = s.mean_time_to_success_s
         record = {**{k: snap[k] for k in ("episode", "updates", "env_steps", "wall_s")},
                   "minutes": round(snap["wall_s"] / 60.0, 3), "episodes": s.episodes, "successes": s.successes,
                   "sr": s.success_rate, "sr_low": low, "sr_high": high,
-                  "mean_time_to_success_s": s.mean_time_to_success_s, "reasons": dict(s.reasons),
+                  "mean_time_to_success_s": None if math.isnan(tts) else tts,
+                  "reasons": dict(s.reasons),
                   "seeds": f"{cfg.validation_seed}..{cfg.validation_seed + cfg.validation_episodes - 1}"}
         improved = better(record, st.best)
         if improved:
@@ -196,7 +199,7 @@ class Validation:
         events.write({f"eval/{tag}": value for tag, value in (
             ("success_rate", s.success_rate), ("sr_low", low), ("sr_high", high),
             ("mean_time_to_success_s", s.mean_time_to_success_s), ("best_sr", st.best["sr"]),
-            ("snapshot_episode", snap["episode"]))}, t.env_steps)
+            ("snapshot_episode", snap["episode"])) if not math.isnan(value)}, t.env_steps)
         tqdm.write(f"validation of episode {snap['episode']}: SR {s.success_rate:.1%} [{low:.1%}, {high:.1%}] over "
                    f"{s.episodes} episodes" + (" (best so far)" if improved else f" (best {st.best['sr']:.1%})"))
         if cfg.early_stop_sr is not None and s.success_rate >= cfg.early_stop_sr:
