@@ -10,17 +10,11 @@ import ast
 from collections.abc import Iterator
 from pathlib import Path
 
-import pytest
 
 from redcrl_jsbsim.paths import PROJECT_ROOT
 
 PACKAGE = "redcrl_jsbsim"
 ROOT = PROJECT_ROOT / PACKAGE
-#: Circles known and owned elsewhere: (modules of the circle) -> why it is not fixed here.
-KNOWN = {
-    frozenset({"redcrl_jsbsim.runner.training", "redcrl_jsbsim.runner.in_process"}):
-        "type-only circle in runner/, being restructured under issue 20's runner part (another branch)",
-}
 
 
 def module_name(path: Path) -> str:
@@ -102,12 +96,6 @@ def test_the_graph_sees_type_only_and_function_imports() -> None:
     assert circles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [frozenset("abc")]
 
 
-@pytest.mark.parametrize("known", [False, True], ids=["new", "known"])
-def test_no_import_circle(known: bool) -> None:
-    found = circles(graph())
-    unknown = [sorted(c) for c in found if c not in KNOWN]
-    assert not unknown, f"import circles: {unknown}"
-    if known:
-        remaining = [c for c in found if c in KNOWN]
-        if remaining:
-            pytest.xfail("; ".join(KNOWN[c] for c in remaining))
+def test_no_import_circle() -> None:
+    found = [sorted(c) for c in circles(graph())]
+    assert not found, f"import circles: {found}"

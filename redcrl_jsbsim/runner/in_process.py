@@ -6,20 +6,30 @@ It stores every step once, with the final distance of a success (for ADT stage s
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 import numpy as np
 
+from redcrl_jsbsim.agent.config import AgentConfig
+from redcrl_jsbsim.agent.replay import SequenceReplay
 from redcrl_jsbsim.runner.rollout import EpisodeStart
 
-if TYPE_CHECKING:
-    from redcrl_jsbsim.runner.training import Trainer
+
+class LearningRun(Protocol):
+    """What the in-process learner uses of its :class:`~redcrl_jsbsim.runner.training.Trainer`."""
+
+    config: AgentConfig
+    replay: SequenceReplay
+    env_steps: int
+
+    def learn(self) -> None:
+        """Make the updates due now."""
 
 
 class InProcessLearning:
     """The trainer's observer in its own episodes: stores every step once and learns when an update is due."""
 
-    def __init__(self, trainer: Trainer) -> None:
+    def __init__(self, trainer: LearningRun) -> None:
         self.trainer = trainer
         self._obs: np.ndarray | None = None
 

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import io
 import os
-import secrets
 import socket
 import time
 from collections.abc import Iterable, Mapping
@@ -36,8 +35,13 @@ class EventLog:
             make_folder(tb_dir)
         except OSError as exc:
             raise OSError(exc.errno, exc.strerror, str(tb_dir)) from None
-        self.file = tb_dir / (f"{EVENT_FILE_PREFIX}{int(time.time()):010d}.{socket.gethostname()}.{os.getpid()}."
-                              f"{secrets.token_hex(4)}")
+        # TensorBoard reads a folder's event files in name order: the session number after the time keeps two
+        # sessions of one second (train.main called twice in one process) in the order they ran, and unique.
+        stamp, session = int(time.time()), sum(1 for _ in tb_dir.glob(f"{EVENT_FILE_PREFIX}*"))
+        name = lambda n: f"{EVENT_FILE_PREFIX}{stamp:010d}.{n:06d}.{socket.gethostname()}.{os.getpid()}"  # noqa: E731
+        while (tb_dir / name(session)).exists():
+            session += 1
+        self.file = tb_dir / name(session)
         self._append([Event(wall_time=time.time(), file_version="brain.Event:2")])
 
     def write(self, scalars: Mapping[str, float], step: int) -> None:

@@ -26,11 +26,13 @@ from __future__ import annotations
 import copy
 import math
 import time
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 from tqdm import tqdm
 
+from redcrl_jsbsim.agent.agent import Agent
 from redcrl_jsbsim.agent.checkpoint import BEST_FILE, load_checkpoint, write_checkpoint
+from redcrl_jsbsim.agent.config import AgentConfig
 from redcrl_jsbsim.atomic import write_atomically
 from redcrl_jsbsim.env.termination import REASONS
 from redcrl_jsbsim.errors import ConfigError
@@ -40,9 +42,6 @@ from redcrl_jsbsim.runner.metrics import wilson_interval
 from redcrl_jsbsim.runner.run_dir import CsvLog, RunDir
 from redcrl_jsbsim.runner.tb_events import EventLog
 from redcrl_jsbsim.runner.validators import Validator, validation_job
-
-if TYPE_CHECKING:
-    from redcrl_jsbsim.runner.training import Trainer
 
 VALIDATION_CSV = "validation.csv"
 BEST_POLICY_FILE = "best_policy.pt"
@@ -95,11 +94,31 @@ class ValidationState:
         self.since_best, self.rows, self.stopped = int(state["since_best"]), int(state["rows"]), state["stopped"]
 
 
+
+class ValidatedRun(Protocol):
+    """What validation uses of its :class:`~redcrl_jsbsim.runner.training.Trainer`."""
+
+    config: AgentConfig
+    agent: Agent
+    scenario: str
+    validation: ValidationState
+    episode: int
+    env_steps: int
+    wall_s: float
+    worker_starts: int
+
+    @property
+    def updates(self) -> int:
+        """Learner updates made."""
+
+    def run_section(self) -> dict[str, Any]:
+        """The checkpoint's ``run`` section."""
+
 class Validation:
     """Drives a run's validations from :func:`~redcrl_jsbsim.runner.training.train`; close it to end its
     validator."""
 
-    def __init__(self, trainer: Trainer, run: RunDir, validator: Validator) -> None:
+    def __init__(self, trainer: ValidatedRun, run: RunDir, validator: Validator) -> None:
         self.trainer, self.run, self.validator = trainer, run, validator
         self.state: ValidationState = trainer.validation
         self.log = CsvLog(run.path / VALIDATION_CSV, FIELDS)
