@@ -18,7 +18,7 @@ from redcrl_jsbsim.env.reward import EventInputs, PotentialScale, RewardModel, c
 from redcrl_jsbsim.env.sensing import FRONT, LEFT, RIGHT, Sensor, SensorReading, relative_bearing
 from redcrl_jsbsim.env.sensor_errors import Sensed, SensorErrorModel
 from redcrl_jsbsim.env.snapshot import WorldSnapshot
-from redcrl_jsbsim.env.termination import Termination, first_threat_hit, outcome_of
+from redcrl_jsbsim.env.termination import Facts, Termination, first_threat_hit, outcome_of
 from redcrl_jsbsim.env.weather import draw_atmosphere
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.flight import STILL_AIR, FlightCore, FlightStatus, InitialConditions, OwnshipState
@@ -59,7 +59,8 @@ class LRGDEEnv(OperatorEdits, gym.Env[np.ndarray, np.ndarray]):
     ``R = R_b + F_P + F_E`` (spec section 2, weights from the scenario's
     ``reward``): basic +10 success, -1 failure, -1 takeover; potential shaping
     ``gamma Phi(s') - Phi(s)``; six events paying ``r_j exp(-t)``.
-    ``info["reward_terms"]`` holds each term. ``reward.events_scope``, ``front_gone_on`` and
+    ``info["reward_terms"]`` holds each term; ``reward.terms`` picks them
+    (:mod:`redcrl_jsbsim.env.reward_terms`). ``reward.events_scope``, ``front_gone_on`` and
     ``zero_terminal_potential`` pick readings of the spec (:mod:`redcrl_jsbsim.env.reward`).
 
     ## Starting State
@@ -73,7 +74,7 @@ class LRGDEEnv(OperatorEdits, gym.Env[np.ndarray, np.ndarray]):
     radius), ``left_zone``, ``altitude`` (outside the zone's band) or
     ``diverged`` (non-finite state, or the aircraft left its flight envelope);
     truncated at the scenario's time limit (``time_limit``). ``info["reason"]``
-    says which.
+    says which; ``termination.conditions`` picks them (:mod:`redcrl_jsbsim.env.termination`).
 
     ## Arguments
     ``scenario``: a file path, a name in ``scenarios/`` or a :class:`Scenario`;
@@ -139,7 +140,7 @@ class LRGDEEnv(OperatorEdits, gym.Env[np.ndarray, np.ndarray]):
         self._frame = LocalFrame(sc.reference.lat_deg, sc.reference.lon_deg)
         self._sensor = Sensor(sc.sensor.range_m, sc.sensor.azimuth_deg, sc.sensor.front_half_width_deg)
         self._termination = Termination(sc)
-        self._reward = RewardModel(sc.reward)
+        self._reward = RewardModel(sc.reward, sc.source)
         env_spec = core.spec.envelope
         self.nz_max_g = core.spec.limits.nz_max_g
         self.potential_scale = PotentialScale.from_scenario(sc)
@@ -190,7 +191,7 @@ class LRGDEEnv(OperatorEdits, gym.Env[np.ndarray, np.ndarray]):
         self._nz_cmd = 0.0
         obs, phi, events, _, info = self._measure(state)
         self._reward.reset(phi, events)
-        info["reward_terms"] = RewardModel.zero_terms()
+        info["reward_terms"] = self._reward.zero_terms()
         if self._renderer is not None:
             self._renderer.start(self.snapshot())
         return obs, info
@@ -234,9 +235,9 @@ class LRGDEEnv(OperatorEdits, gym.Env[np.ndarray, np.ndarray]):
         self._sectors = reading.index  # snapshot() reuses it: recorders call it every step
         status = self._core.status  # type: ignore[union-attr]
         hit = first_threat_hit(ue, un, threats)
-        reason = self._termination.reason(
-            status is _DIVERGED, status is _OUT_OF_ENVELOPE, hit, d_los, self._r_det, ue, un, st.alt_m, self._steps
-        )
+        facts = Facts(status is _DIVERGED, status is _OUT_OF_ENVELOPE, hit, d_los, self._r_det, ue, un, st.alt_m,
+                      self._steps)
+        reason = self._termination.reason(facts)
         bounds = self._threat_bounds
         near = [0.0 if i < 0 else closeness(d, bounds[i]) for i, d in zip(reading.index, reading.distance)]
         phi = potential(d_los, dpsi_los, near, self.potential_scale)

@@ -4,7 +4,8 @@ R = R_b + F_P + F_E with F_P = gamma * Phi(s') - Phi(s) (so the discounted sum
 of F_P over an episode telescopes to gamma^T Phi(s_T) - Phi(s_0), or to -Phi(s_0)
 when a terminated episode's Phi(s_T) is zeroed) and
 F_E = sum_j r_j exp(-k t_j), t_j = decisions since event j last occurred.
-All weights come from the scenario's ``reward`` section, as do three readings of
+Each term is a class of :mod:`redcrl_jsbsim.env.reward_terms`; the scenario's ``reward.terms`` picks
+them (default: all eight). All weights come from the scenario's ``reward`` section, as do three readings of
 the spec: which threats events 3, 4 and 6 count (``events_scope``), when event 3
 fires (``front_gone_on``) and whether Phi(s_T) is 0 (``zero_terminal_potential``).
 """
@@ -13,13 +14,15 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Literal, NamedTuple
 
+from redcrl_jsbsim.env.choice import choose
+from redcrl_jsbsim.env.reward_terms import EVENT_NAMES, TERM_NAMES, TERMS, StepFacts
 from redcrl_jsbsim.scenario.schema import Reward, Scenario
 
-EVENT_NAMES = ("los_lock_in", "approach", "front_threat_gone", "fewer_threats", "los_unlock", "new_threat")
-TERM_NAMES = ("basic", "potential", *EVENT_NAMES)
-OUTCOME_SUCCESS, OUTCOME_FAILURE, OUTCOME_TAKEOVER = "success", "failure", "takeover"
+__all__ = ["EVENT_NAMES", "TERM_NAMES", "EventInputs", "PotentialScale", "RewardModel", "closeness", "fired_events",
+           "potential"]
 
 
 class PotentialScale(NamedTuple):
@@ -102,34 +105,26 @@ def fired_events(prev: EventInputs, cur: EventInputs,
 
 
 class RewardModel:
-    """Keeps Phi(s) and the event clocks between steps; one instance per env."""
+    """The scenario's reward terms and the previous step's event inputs; one instance per env."""
 
-    __slots__ = ("gamma", "basic", "event_r", "decay", "front_undetected", "zero_terminal", "_phi", "_prev",
-                 "_since")
+    __slots__ = ("front_undetected", "names", "terms", "_prev")
 
-    def __init__(self, reward: Reward) -> None:
-        self.gamma = reward.gamma
-        self.basic = {
-            OUTCOME_SUCCESS: reward.basic.success,
-            OUTCOME_FAILURE: reward.basic.failure,
-            OUTCOME_TAKEOVER: reward.basic.takeover,
-        }
-        self.event_r = tuple(getattr(reward.events, name) for name in EVENT_NAMES)
-        self.decay = reward.event_decay
+    def __init__(self, reward: Reward, source: str | Path | None = None) -> None:
+        """``source``: the scenario file, named by the error for an unknown term in ``reward.terms``."""
         self.front_undetected = reward.front_gone_on == "undetected"
-        self.zero_terminal = reward.zero_terminal_potential
-        self._phi = 0.0
+        self.names = tuple(choose(TERMS, TERM_NAMES if reward.terms is None else reward.terms, source,
+                                  "reward.terms"))
+        self.terms = tuple(TERMS[name](reward, name) for name in self.names)
         self._prev: EventInputs | None = None
-        self._since = [-1] * len(EVENT_NAMES)
 
     def reset(self, phi: float, events: EventInputs) -> None:
-        self._phi = phi
         self._prev = events
-        self._since = [-1] * len(EVENT_NAMES)
+        for term in self.terms:
+            term.reset(phi)
 
-    @staticmethod
-    def zero_terms() -> dict[str, float]:
-        return dict.fromkeys(TERM_NAMES, 0.0)
+    def zero_terms(self) -> dict[str, float]:
+        """Every term at 0 (``info["reward_terms"]`` of a reset)."""
+        return dict.fromkeys(self.names, 0.0)
 
     def step(self, phi: float, events: EventInputs, outcome: str | None,
              terminated: bool = False) -> tuple[float, dict[str, float]]:
@@ -138,27 +133,8 @@ class RewardModel:
         ``terminated``: the episode ended in an absorbing state (not a truncation); with
         ``zero_terminal_potential`` its potential counts as 0.
         """
-        basic = self.basic[outcome] if outcome is not None else 0.0
-        if terminated and self.zero_terminal:
-            phi = 0.0
-        shaping = self.gamma * phi - self._phi
-        terms = {"basic": basic, "potential": shaping}
-        total = basic + shaping
-        fired = fired_events(self._prev, events, self.front_undetected)  # type: ignore[arg-type]
-        since, decay, exp, event_r = self._since, self.decay, math.exp, self.event_r
-        for j, name in enumerate(EVENT_NAMES):
-            t = since[j]
-            if fired[j]:
-                t = 0
-            elif t >= 0:
-                t += 1
-            else:
-                terms[name] = 0.0
-                continue
-            since[j] = t
-            value = event_r[j] * exp(-decay * t)
-            terms[name] = value
-            total += value
-        self._phi = phi
+        now = StepFacts(phi, fired_events(self._prev, events, self.front_undetected),  # type: ignore[arg-type]
+                        outcome, terminated)
+        values = [term.value(now) for term in self.terms]
         self._prev = events
-        return total, terms
+        return sum(values, 0.0), dict(zip(self.names, values))

@@ -194,6 +194,11 @@ class Curriculum(Strict):
     """Number of ADT stages from r_det_max_m down to r_det_min_m."""
 
 
+PartNames = Annotated[tuple[Annotated[str, StrictType(), Field(pattern=r"^[a-z][a-z0-9_]{0,49}$")], ...],
+                      Field(max_length=64)]
+"""Names of reward terms or termination conditions (the env checks each against its table)."""
+
+
 class BasicReward(Strict):
     success: Weight = 10.0
     """Reward when the episode ends in success."""
@@ -252,11 +257,25 @@ class Reward(Strict):
     zero_terminal_potential: Annotated[bool, StrictType()] = False
     """Phi(s_T) = 0 on a terminated step (not on a time-limit truncation, which bootstraps), so the shaped
     return sums to -Phi(s_0) and no longer depends on where the episode ends."""
+    terms: PartNames | None = None
+    """Reward terms paid, by name (``basic``, ``potential`` and the six events of ``events``; the env's
+    ``reward_terms.TERMS``), summed in that order whatever the order here; each reads its weights from this
+    section. null: all eight, the paper's reward."""
 
 
-HASH_NEUTRAL_DEFAULTS = {"events_scope": "field_of_view", "front_gone_on": "left_front",
-                         "zero_terminal_potential": False}
-"""Reward options added after content hashes were first written: at these values (the behaviour before
+class Termination(Strict):
+    """Which conditions end an episode, by name; they are checked in a fixed order, so one reason wins."""
+
+    conditions: PartNames | None = None
+    """Conditions that end an episode (``threat``, ``success``, ``left_zone``, ``altitude``,
+    ``out_of_envelope``; the env's ``termination.CONDITIONS``), checked in that order whatever the order here;
+    a non-finite state (``diverged``) and the time limit always end it. null: all five."""
+
+
+HASH_NEUTRAL_DEFAULTS = {"reward": {"events_scope": "field_of_view", "front_gone_on": "left_front",
+                                    "zero_terminal_potential": False, "terms": None},
+                         "termination": {"conditions": None}}
+"""Options added after content hashes were first written, by section: at these values (the behaviour before
 them) they stay out of the hash, so checkpoints and policy cards from before still match their scenario."""
 
 
@@ -282,7 +301,9 @@ class Scenario(Strict):
     """The success radius."""
     curriculum: Curriculum
     reward: Reward = Reward()
-    """Reward weights and readings (default: the paper reward)."""
+    """Reward weights, readings and terms (default: the paper reward)."""
+    termination: Termination = Termination()
+    """Which conditions end an episode (default: every one)."""
     atmosphere: Atmosphere = Atmosphere()
     """Steady wind, gusts and turbulence (default: still air)."""
     _source: Path | None = PrivateAttr(None)
@@ -308,10 +329,13 @@ class Scenario(Strict):
         """SHA-256 of the resolved scenario (``base:`` files merged, defaults filled): equal for equal content,
         wherever the file lives; training checkpoints keep it so a resume notices an edited scenario."""
         data = self.model_dump(mode="json")
-        reward = data["reward"]
-        for key, value in HASH_NEUTRAL_DEFAULTS.items():
-            if reward[key] == value:
-                del reward[key]
+        for name, defaults in HASH_NEUTRAL_DEFAULTS.items():
+            section = data[name]
+            for key, value in defaults.items():
+                if section[key] == value:
+                    del section[key]
+            if not section:
+                del data[name]
         text = json.dumps(data, sort_keys=True)
         return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
