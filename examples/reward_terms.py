@@ -3,8 +3,8 @@
     python examples/reward_terms.py --scenario lrgde_quick --episodes 100
     python examples/reward_terms.py --scenario lrgde_quick_spec_events --episodes 100
 
-Prints the mean return by episode end and, per term of ``info["reward_terms"]``, its mean sum over an
-episode; for the six events also how often each fires (a term equal to its r_j: exp(-0) on the step it
+Prints the mean return by episode end and, per term of ``info["reward_terms"]`` (the scenario's
+``reward.terms``), its mean sum over an episode; for the six events also how often each fires (a term equal to its r_j: exp(-0) on the step it
 occurs). Episodes use seeds ``--seed`` onwards, as evaluate.py does.
 """
 
@@ -16,7 +16,7 @@ from collections import defaultdict
 
 from redcrl_jsbsim.cli import non_negative_int, positive_int
 from redcrl_jsbsim.env import LRGDEEnv
-from redcrl_jsbsim.env.reward import EVENT_NAMES, TERM_NAMES
+from redcrl_jsbsim.env.reward import EVENT_NAMES
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.guidance import ScriptedGuidance
 from redcrl_jsbsim.runner import iter_episodes
@@ -63,8 +63,9 @@ def main(argv: list[str] | None = None) -> int:
     n = args.episodes
     print(f"{args.scenario}, scripted, seeds {args.seed}..{args.seed + n - 1}")
     print("mean return: " + ", ".join(f"{r} {sum(v) / len(v):.2f} ({len(v)})" for r, v in sorted(returns.items())))
-    print("per episode: " + ", ".join(f"{t} {totals.sums[t] / n:+.2f}" for t in TERM_NAMES))
-    print("fires per episode: " + ", ".join(f"{e} {totals.fires[e] / n:.2f}" for e in EVENT_NAMES))
+    paid = list(totals.sums)  # the terms the scenario chose (reward.terms), in the order the env reports them
+    print("per episode: " + ", ".join(f"{t} {totals.sums[t] / n:+.2f}" for t in paid))
+    print("fires per episode: " + ", ".join(f"{e} {totals.fires[e] / n:.2f}" for e in EVENT_NAMES if e in paid))
     return 0
 
 
