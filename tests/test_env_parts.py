@@ -12,6 +12,7 @@ import pytest
 from redcrl_jsbsim.env import LRGDEEnv
 from redcrl_jsbsim.env.reward_terms import TERM_NAMES, TERMS
 from redcrl_jsbsim.env.termination import CONDITIONS, DEFAULT_CONDITIONS, REASONS
+from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.guidance import ScriptedGuidance
 from redcrl_jsbsim.scenario import load_scenario
 from agent_support import load_script, run_cli
@@ -93,3 +94,12 @@ def test_an_unknown_name_is_one_error_naming_file_field_and_the_known_names(
                         capsys)
     lines = [line for line in err.splitlines() if line.strip()]
     assert code == 2 and len(lines) == 1 and lines[0].startswith(f"error: {bad}: {field}: ") and words in err
+
+
+def test_a_reset_onto_a_scenario_with_an_unknown_name_changes_nothing(tmp_path: Path) -> None:
+    env = LRGDEEnv("lrgde_quick")
+    bad = write_scenario(tmp_path, {"reward": {"terms": ["basic", "bonus"]}})
+    with pytest.raises(ConfigError, match=r"reward\.terms\[1\]: one of basic, potential, .*got 'bonus'"):
+        env.reset(seed=0, options={"scenario": bad})
+    assert env.scenario.name == "lrgde_quick" and set(env.reset(seed=0)[1]["reward_terms"]) == set(TERM_NAMES)
+    env.close()

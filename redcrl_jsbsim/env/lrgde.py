@@ -119,6 +119,7 @@ class LRGDEEnv(OperatorEdits, gym.Env[np.ndarray, np.ndarray]):
 
     def _configure(self, scenario: str | Path | Scenario, aircraft: str | None) -> None:
         sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+        termination, reward = Termination(sc), RewardModel(sc.reward, sc.source)  # an unknown name changes nothing
         name = aircraft or sc.aircraft
         t = sc.timing
         core = self._core
@@ -139,8 +140,7 @@ class LRGDEEnv(OperatorEdits, gym.Env[np.ndarray, np.ndarray]):
         self._aircraft_override = aircraft
         self._frame = LocalFrame(sc.reference.lat_deg, sc.reference.lon_deg)
         self._sensor = Sensor(sc.sensor.range_m, sc.sensor.azimuth_deg, sc.sensor.front_half_width_deg)
-        self._termination = Termination(sc)
-        self._reward = RewardModel(sc.reward, sc.source)
+        self._termination, self._reward = termination, reward
         env_spec = core.spec.envelope
         self.nz_max_g = core.spec.limits.nz_max_g
         self.potential_scale = PotentialScale.from_scenario(sc)

@@ -107,7 +107,7 @@ def fired_events(prev: EventInputs, cur: EventInputs,
 class RewardModel:
     """The scenario's reward terms and the previous step's event inputs; one instance per env."""
 
-    __slots__ = ("front_undetected", "names", "terms", "_prev")
+    __slots__ = ("front_undetected", "names", "terms", "_values", "_prev")
 
     def __init__(self, reward: Reward, source: str | Path | None = None) -> None:
         """``source``: the scenario file, named by the error for an unknown term in ``reward.terms``."""
@@ -115,6 +115,7 @@ class RewardModel:
         self.names = tuple(choose(TERMS, TERM_NAMES if reward.terms is None else reward.terms, source,
                                   "reward.terms"))
         self.terms = tuple(TERMS[name](reward, name) for name in self.names)
+        self._values = tuple(term.value for term in self.terms)  # bound once: this runs every step
         self._prev: EventInputs | None = None
 
     def reset(self, phi: float, events: EventInputs) -> None:
@@ -135,6 +136,6 @@ class RewardModel:
         """
         now = StepFacts(phi, fired_events(self._prev, events, self.front_undetected),  # type: ignore[arg-type]
                         outcome, terminated)
-        values = [term.value(now) for term in self.terms]
+        values = [value(now) for value in self._values]
         self._prev = events
         return sum(values, 0.0), dict(zip(self.names, values))

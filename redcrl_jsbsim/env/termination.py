@@ -150,7 +150,7 @@ DEFAULT_CONDITIONS = ("threat", "success", "left_zone", "altitude", "out_of_enve
 class Termination:
     """The conditions of one scenario, checked in order: the first that holds names the reason."""
 
-    __slots__ = ("conditions",)
+    __slots__ = ("conditions", "_checks")
 
     def __init__(self, scenario: Scenario) -> None:
         names = scenario.termination.conditions
@@ -158,10 +158,11 @@ class Termination:
                         "termination.conditions")
         self.conditions = (NonFinite(scenario), *(CONDITIONS[name](scenario) for name in chosen),
                            TimeLimit(scenario))
+        self._checks = tuple((c.holds, c.reason) for c in self.conditions)  # bound once: this runs every step
 
     def reason(self, facts: Facts) -> str | None:
         """The reason of the first condition that holds, or None: the episode goes on."""
-        for condition in self.conditions:
-            if condition.holds(facts):
-                return condition.reason
+        for holds, reason in self._checks:
+            if holds(facts):
+                return reason
         return None
