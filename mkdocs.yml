@@ -97,7 +97,9 @@ nav:
       - flight: api/flight.md
       - guidance: api/guidance.md
       - agent: api/agent.md
-      - runner: api/runner.md
+      - episodes: api/episodes.md
+      - training: api/training.md
+      - experiments: api/experiments.md
       - export: api/export.md
       - commands: api/commands.md
   - Changelog: changelog.md

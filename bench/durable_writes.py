@@ -28,8 +28,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 import torch  # noqa: E402
 
 from redcrl_jsbsim.agent.presets import make_config  # noqa: E402
-from redcrl_jsbsim.runner.run_dir import RunDir  # noqa: E402
-from redcrl_jsbsim.runner.training import Trainer, train  # noqa: E402
+from redcrl_jsbsim.training.run_dir import RunDir  # noqa: E402
+from redcrl_jsbsim.training.training import Trainer, train  # noqa: E402
 
 TINY = Path(__file__).resolve().parent.parent / "tests" / "data" / "tiny_quick.yaml"
 SMALL = {"hidden": [16, 16], "lstm_hidden": 8, "o1_hidden": 8, "history_len": 4, "batch_size": 16,

@@ -29,7 +29,7 @@ CHILD = """
 import json, sys, time
 from redcrl_jsbsim.env import LRGDEEnv
 from redcrl_jsbsim.guidance import ScriptedGuidance
-from redcrl_jsbsim.runner import run_episodes
+from redcrl_jsbsim.episodes import run_episodes
 env = LRGDEEnv(sys.argv[1])
 policy = ScriptedGuidance.for_env(env)
 start = time.process_time()

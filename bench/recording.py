@@ -30,7 +30,7 @@ from redcrl_jsbsim.env import LRGDEEnv  # noqa: E402
 from redcrl_jsbsim.export.mavlink_link import MavlinkLink  # noqa: E402
 from redcrl_jsbsim.export.observers import EpisodeRecorder, MavlinkObserver  # noqa: E402
 from redcrl_jsbsim.guidance import ScriptedGuidance  # noqa: E402
-from redcrl_jsbsim.runner import run_episodes  # noqa: E402
+from redcrl_jsbsim.episodes import run_episodes  # noqa: E402
 
 TARGET_OVERHEAD = 0.10
 

@@ -25,9 +25,9 @@ from typing import Any
 import torch
 
 from redcrl_jsbsim.agent.presets import make_config
-from redcrl_jsbsim.runner.process_pool import ProcessPool
-from redcrl_jsbsim.runner.training import Trainer
-from redcrl_jsbsim.runner.worker_feed import WorkerFeed
+from redcrl_jsbsim.episodes.process_pool import ProcessPool
+from redcrl_jsbsim.training.training import Trainer
+from redcrl_jsbsim.training.worker_feed import WorkerFeed
 
 SCALING_TARGET, KEPT_TARGET = 1.8, 0.9
 
@@ -79,7 +79,7 @@ def fill_replay(trainer: Trainer, episodes: int) -> None:
 
 def bench(backend: str, seconds: float, rounds: int) -> None:
     if backend == "ray":
-        from redcrl_jsbsim.runner.ray_pool import RayPool, connect, shutdown
+        from redcrl_jsbsim.episodes.ray_pool import RayPool, connect, shutdown
 
         connect(num_cpus=os.cpu_count())
         make_pool: Any = RayPool

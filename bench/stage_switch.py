@@ -29,7 +29,7 @@ from redcrl_jsbsim.agent.parts import curriculum_factor
 from redcrl_jsbsim.agent.replay import MFTEReplay
 from redcrl_jsbsim.agent.replay.mfte import diversity, intrinsic_value, learning_value, mfte_priority
 from redcrl_jsbsim.agent.replay.stage_switch import settle_successes
-from redcrl_jsbsim.runner.training import Trainer
+from redcrl_jsbsim.training.training import Trainer
 
 
 def stored_successes(trainer: Trainer) -> tuple[np.ndarray, np.ndarray, str]:

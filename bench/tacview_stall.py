@@ -29,7 +29,7 @@ from redcrl_jsbsim.env import LRGDEEnv  # noqa: E402
 from redcrl_jsbsim.export.observers import TacviewObserver  # noqa: E402
 from redcrl_jsbsim.export.tacview_live import MAGIC, TacviewAddress, TacviewServer  # noqa: E402
 from redcrl_jsbsim.guidance import ScriptedGuidance  # noqa: E402
-from redcrl_jsbsim.runner import run_episodes  # noqa: E402
+from redcrl_jsbsim.episodes import run_episodes  # noqa: E402
 
 TARGET_SLOWDOWN = 0.05
 

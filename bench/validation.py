@@ -6,7 +6,7 @@ ratio (target >= 0.95); likewise with the EMA actor (``actor_ema_tau``) on and o
 
 The learner is train.py's (``Trainer.update``: replay sample, TD3 update, priorities; the default REDCRL
 config, one torch thread) on a replay of synthetic steps. An "on" block is one validation interval as training
-runs it: a snapshot of the agent handed to :func:`~redcrl_jsbsim.runner.validators.local_validator`'s
+runs it: a snapshot of the agent handed to :func:`~redcrl_jsbsim.episodes.validators.local_validator`'s
 validator (evaluation processes on the spare cores, or the learner's own process when none is spare), updates
 while it plays, and at the block's end its result, waited for if it is not done (training waits there too).
 The defaults play validation episodes at about training's rate (6 episodes of an untrained actor, which fly
@@ -30,8 +30,8 @@ from tqdm import tqdm
 from redcrl_jsbsim.agent.agent import set_cpu_threads
 from redcrl_jsbsim.agent.presets import make_config
 from replay_measure import fill
-from redcrl_jsbsim.runner.training import Trainer
-from redcrl_jsbsim.runner.validators import local_validator, usable_cores, validation_job
+from redcrl_jsbsim.training.training import Trainer
+from redcrl_jsbsim.episodes.validators import local_validator, usable_cores, validation_job
 
 TARGET = 0.95
 CPU = torch.device("cpu")

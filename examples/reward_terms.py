@@ -19,7 +19,7 @@ from redcrl_jsbsim.env import LRGDEEnv
 from redcrl_jsbsim.env.reward import EVENT_NAMES
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.guidance import ScriptedGuidance
-from redcrl_jsbsim.runner import iter_episodes
+from redcrl_jsbsim.episodes import iter_episodes
 
 
 class TermTotals:

@@ -27,7 +27,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 import redcrl_jsbsim
 from redcrl_jsbsim.cli import positive_float, positive_int
 from redcrl_jsbsim.errors import ConfigError
-from redcrl_jsbsim.runner import format_summary, run_episodes, summarize
+from redcrl_jsbsim.episodes import format_summary, run_episodes, summarize
 
 ALGOS: dict[str, type[BaseAlgorithm]] = {"sac": SAC, "td3": TD3}
 

@@ -14,7 +14,7 @@ import torch
 from redcrl_jsbsim.agent.checkpoint import load_checkpoint, write_checkpoint
 from redcrl_jsbsim.atomic import write_atomically
 from redcrl_jsbsim.paths import PROJECT_ROOT
-from redcrl_jsbsim.runner.run_dir import RunDir
+from redcrl_jsbsim.training.run_dir import RunDir
 
 TINY = PROJECT_ROOT / "tests" / "data" / "tiny_quick.yaml"
 """lrgde_quick with 60-decision episodes."""

@@ -108,7 +108,7 @@ def record_episodes(directory: Path, n_episodes: int, seed: int = 0, stage: int 
     from redcrl_jsbsim.env import LRGDEEnv
     from redcrl_jsbsim.export.observers import EpisodeRecorder
     from redcrl_jsbsim.guidance import ScriptedGuidance
-    from redcrl_jsbsim.runner import EpisodeStart, run_episode
+    from redcrl_jsbsim.episodes import EpisodeStart, run_episode
 
     env = LRGDEEnv(scenario)
     try:

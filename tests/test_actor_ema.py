@@ -12,8 +12,8 @@ from redcrl_jsbsim.agent.agent import Agent
 from redcrl_jsbsim.agent.parts import build_replay
 from redcrl_jsbsim.agent.presets import make_config
 from redcrl_jsbsim.policy import export_policy, load_policy
-from redcrl_jsbsim.runner.run_dir import RunDir
-from redcrl_jsbsim.runner.training import Trainer, train
+from redcrl_jsbsim.training.run_dir import RunDir
+from redcrl_jsbsim.training.training import Trainer, train
 from agent_support import SMALL, TINY, one_torch_thread
 
 CPU = torch.device("cpu")

@@ -10,7 +10,7 @@ import pytest
 from redcrl_jsbsim.agent.config import AgentConfig, apply_overrides
 from redcrl_jsbsim.agent.parts import build_replay
 from redcrl_jsbsim.errors import ConfigError
-from redcrl_jsbsim.runner.resume import check_matches
+from redcrl_jsbsim.training.resume import check_matches
 
 
 def test_old_key_sets_the_new_field_and_reaches_the_buffer() -> None:

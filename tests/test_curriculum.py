@@ -7,7 +7,7 @@ import pytest
 
 from redcrl_jsbsim.agent.curriculum import DetectionCurriculum
 from redcrl_jsbsim.errors import ConfigError
-from redcrl_jsbsim.runner.metrics import dsr_curve
+from redcrl_jsbsim.experiments.metrics import dsr_curve
 
 
 def test_stages_run_from_easy_to_the_final_range() -> None:

@@ -9,7 +9,7 @@ import pytest
 from redcrl_jsbsim.commands import evaluate
 from redcrl_jsbsim.env import LRGDEEnv
 from redcrl_jsbsim.guidance import ScriptedGuidance
-from redcrl_jsbsim.runner import EpisodeResult, format_summary, run_episodes, summarize
+from redcrl_jsbsim.episodes import EpisodeResult, format_summary, run_episodes, summarize
 
 
 class CountingObserver:

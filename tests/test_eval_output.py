@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from redcrl_jsbsim.runner.evaluation import EPISODE_FIELDS
+from redcrl_jsbsim.episodes.evaluation import EPISODE_FIELDS
 from agent_support import TINY, load_script, run_cli
 
 evaluate = load_script("evaluate")

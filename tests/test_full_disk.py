@@ -20,8 +20,8 @@ from process_support import wait_for
 from redcrl_jsbsim.agent.checkpoint import load_checkpoint
 from redcrl_jsbsim.atomic import TEMP_SUFFIX
 from redcrl_jsbsim.paths import PROJECT_ROOT
-from redcrl_jsbsim.runner.resume import read_episode_rows
-from redcrl_jsbsim.runner.run_dir import RunDir
+from redcrl_jsbsim.training.resume import read_episode_rows
+from redcrl_jsbsim.training.run_dir import RunDir
 
 ENV = {**os.environ, "PYTHONPATH": str(PROJECT_ROOT)}
 IGNORING_SIGXFSZ = [sys.executable, "-c", "import os, signal, sys; signal.signal(signal.SIGXFSZ, signal.SIG_IGN); "
@@ -85,8 +85,8 @@ from export_support import synthetic_recording
 from redcrl_jsbsim.agent.checkpoint import write_checkpoint
 from redcrl_jsbsim.atomic import write_atomically
 from redcrl_jsbsim.export.recording import save_recording
-from redcrl_jsbsim.runner.run_dir import RunDir
-from redcrl_jsbsim.runner.tb_events import EventLog
+from redcrl_jsbsim.training.run_dir import RunDir
+from redcrl_jsbsim.training.tb_events import EventLog
 import torch
 STATE = {{'algo': 'td3', 'obs_dim': 1, 'act_dim': 1, 'config': {{}}, 'agent': {{'w': torch.zeros(10_000)}}}}
 folder = Path({folder!r})

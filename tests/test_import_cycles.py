@@ -15,6 +15,9 @@ from redcrl_jsbsim.paths import PROJECT_ROOT
 
 PACKAGE = "redcrl_jsbsim"
 ROOT = PROJECT_ROOT / PACKAGE
+LAYERS = (("scenario", "world", "flight", "env", "guidance", "agent"), ("episodes",), ("training",), ("experiments",))
+"""Sub-packages by layer, lowest first: a module of one imports only from its own layer and those before it
+(the package's top-level modules, ``export`` and ``commands`` are outside this order)."""
 
 
 def module_name(path: Path) -> str:
@@ -92,10 +95,25 @@ def circles(edges: dict[str, set[str]]) -> list[frozenset[str]]:
 def test_the_graph_sees_type_only_and_function_imports() -> None:
     """The parser is not blind: a TYPE_CHECKING-only import is an edge, a cycle of three is found."""
     edges = graph()
-    assert "redcrl_jsbsim.runner.training" in edges["redcrl_jsbsim.runner.warm_start"]  # under TYPE_CHECKING
+    assert "redcrl_jsbsim.training.training" in edges["redcrl_jsbsim.training.warm_start"]  # under TYPE_CHECKING
     assert circles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [frozenset("abc")]
 
 
 def test_no_import_circle() -> None:
     found = [sorted(c) for c in circles(graph())]
     assert not found, f"import circles: {found}"
+
+
+def layer(module: str) -> int | None:
+    """The index in :data:`LAYERS` of ``module``'s sub-package (None outside them)."""
+    parts = module.split(".")
+    return next((i for i, names in enumerate(LAYERS) if len(parts) > 1 and parts[1] in names), None)
+
+
+def test_layers_import_one_way() -> None:
+    """episodes <- training <- experiments, all above env and agent: no import goes up the order."""
+    edges = graph()
+    upward = sorted(f"{a} -> {b}" for a, targets in edges.items() for b in targets
+                    if layer(a) is not None and layer(b) is not None and layer(b) > layer(a))
+    assert not upward, f"imports against the layer order: {upward}"
+    assert any(layer(a) == 3 and layer(b) == 2 for a, targets in edges.items() for b in targets)  # the test sees edges

@@ -22,7 +22,7 @@ from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.export.recording import save_recording
 from redcrl_jsbsim.flight import load_aircraft
 from redcrl_jsbsim.paths import AIRCRAFT_DIR, PROJECT_ROOT, SCENARIOS_DIR
-from redcrl_jsbsim.runner.run_dir import RunDir
+from redcrl_jsbsim.training.run_dir import RunDir
 
 train = load_script("train")
 evaluate = load_script("evaluate")

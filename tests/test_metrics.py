@@ -6,14 +6,14 @@ import numpy as np
 import pytest
 
 from redcrl_jsbsim.errors import ConfigError
-from redcrl_jsbsim.runner.metrics import (
+from redcrl_jsbsim.experiments.metrics import (
     aggregate,
     dsr_curve,
     learning_time,
     training_metrics,
 )
-from redcrl_jsbsim.runner.plots import plot_dsr_curves
-from redcrl_jsbsim.runner.report import AblationCase, ablation_table, sr_table, training_table
+from redcrl_jsbsim.experiments.plots import plot_dsr_curves
+from redcrl_jsbsim.experiments.report import AblationCase, ablation_table, sr_table, training_table
 
 
 def test_dsr_curve_by_hand_with_a_short_window() -> None:

@@ -21,14 +21,14 @@ from redcrl_jsbsim.agent.presets import make_config
 from redcrl_jsbsim.commands import sweep
 from redcrl_jsbsim.errors import WorkerFailure
 from redcrl_jsbsim.paths import PROJECT_ROOT
-from redcrl_jsbsim.runner import sweep_ray
-from redcrl_jsbsim.runner.run_dir import RunDir
-from redcrl_jsbsim.runner.training import Trainer, train
-from redcrl_jsbsim.runner.worker_feed import WorkerFeed
+from redcrl_jsbsim.episodes import sweep_ray
+from redcrl_jsbsim.training.run_dir import RunDir
+from redcrl_jsbsim.training.training import Trainer, train
+from redcrl_jsbsim.training.worker_feed import WorkerFeed
 from test_sweep import sweep_twice
 
 ray = pytest.importorskip("ray")  # in [dev]; the import is the only thing skipped without it
-ray_pool = pytest.importorskip("redcrl_jsbsim.runner.ray_pool")
+ray_pool = pytest.importorskip("redcrl_jsbsim.episodes.ray_pool")
 train_py = load_script("train")
 
 
@@ -57,7 +57,7 @@ def test_training_on_ray_actors_finishes_episodes_and_writes_a_checkpoint(local_
 
 def test_validation_on_ray_tasks_gives_the_in_process_results(local_ray) -> None:
     """A validation split over two Ray tasks gives, episode by episode, what one process gives."""
-    from redcrl_jsbsim.runner.validators import play_job, validation_job
+    from redcrl_jsbsim.episodes.validators import play_job, validation_job
 
     trainer = Trainer(make_config("td3", {**SMALL, "validation_episodes": 5}), TINY, seed=4, device=torch.device("cpu"))
     job = validation_job(trainer.config, trainer.scenario, trainer.agent.state_dict())

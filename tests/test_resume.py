@@ -14,9 +14,9 @@ import torch
 from redcrl_jsbsim import stopping
 from redcrl_jsbsim.agent.checkpoint import load_checkpoint
 from redcrl_jsbsim.agent.presets import make_config
-from redcrl_jsbsim.runner.run_dir import RunDir
-from redcrl_jsbsim.runner.seeding import LEGACY_SCHEME, SCHEME, episode_seed
-from redcrl_jsbsim.runner.training import Trainer, train
+from redcrl_jsbsim.training.run_dir import RunDir
+from redcrl_jsbsim.episodes.seeding import LEGACY_SCHEME, SCHEME, episode_seed
+from redcrl_jsbsim.training.training import Trainer, train
 from agent_support import SMALL, TINY, edit_checkpoint, load_script, set_flags
 
 CPU = torch.device("cpu")

@@ -16,7 +16,7 @@ import yaml
 from redcrl_jsbsim.agent.checkpoint import load_checkpoint
 from redcrl_jsbsim.flight.model_staging import STAGE_PREFIX, remove_stale_stages
 from redcrl_jsbsim.paths import SCENARIOS_DIR
-from redcrl_jsbsim.runner.run_dir import RunDir
+from redcrl_jsbsim.training.run_dir import RunDir
 from agent_support import SMALL, TINY, edit_checkpoint, load_script, run_cli, save_state, set_flags, tree_digest
 
 train = load_script("train")
@@ -150,7 +150,7 @@ def test_a_run_killed_before_its_first_checkpoint_can_be_resumed(run_copy: Path,
 
 def test_the_first_checkpoint_follows_the_first_episode(tmp_path: Path) -> None:
     from redcrl_jsbsim.agent.presets import make_config
-    from redcrl_jsbsim.runner.training import Trainer, train as train_loop
+    from redcrl_jsbsim.training.training import Trainer, train as train_loop
 
     trainer = Trainer(make_config("td3", {**SMALL, "checkpoint_every": 25}), TINY, seed=1,
                       device=torch.device("cpu"))

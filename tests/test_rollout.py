@@ -13,8 +13,8 @@ from redcrl_jsbsim.env import LRGDEEnv
 from redcrl_jsbsim.export.recording import load_recording
 from redcrl_jsbsim.export.verify import compare, resimulate
 from redcrl_jsbsim.guidance import ScriptedGuidance
-from redcrl_jsbsim.runner import EpisodeStart, env_for, make_env, run_episode
-from redcrl_jsbsim.runner.run_dir import RunDir
+from redcrl_jsbsim.episodes import EpisodeStart, env_for, make_env, run_episode
+from redcrl_jsbsim.training.run_dir import RunDir
 from test_mavlink import LOOPBACK, run_with_ground_station
 
 train = load_script("train")

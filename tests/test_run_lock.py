@@ -14,7 +14,7 @@ from process_support import wait_for
 from redcrl_jsbsim.agent.checkpoint import load_checkpoint
 from redcrl_jsbsim.locking import LOCK_FILE
 from redcrl_jsbsim.paths import PROJECT_ROOT
-from redcrl_jsbsim.runner.run_dir import RunDir
+from redcrl_jsbsim.training.run_dir import RunDir
 
 ENV = {**os.environ, "PYTHONPATH": str(PROJECT_ROOT)}
 FLAGS = ["--device", "cpu", "--no-progress", *set_flags(SMALL)]

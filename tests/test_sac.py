@@ -16,8 +16,8 @@ from redcrl_jsbsim.agent.agent import Agent
 from redcrl_jsbsim.agent.presets import make_config
 from redcrl_jsbsim.agent.sac import SAC, squashed
 from redcrl_jsbsim.policy import export_policy
-from redcrl_jsbsim.runner.run_dir import RunDir
-from redcrl_jsbsim.runner.training import Trainer, train
+from redcrl_jsbsim.training.run_dir import RunDir
+from redcrl_jsbsim.training.training import Trainer, train
 
 CPU = torch.device("cpu")
 

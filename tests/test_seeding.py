@@ -9,7 +9,7 @@ import torch
 
 from redcrl_jsbsim.agent.agent import Agent
 from redcrl_jsbsim.agent.presets import make_config
-from redcrl_jsbsim.runner.seeding import (LEGACY_SCHEME, SCHEME, VALIDATION_SEEDS, agent_seeds, episode_seed,
+from redcrl_jsbsim.episodes.seeding import (LEGACY_SCHEME, SCHEME, VALIDATION_SEEDS, agent_seeds, episode_seed,
                                           replay_seeds, validation_seeds, worker_episode_seed, worker_seeds)
 from agent_support import SMALL
 

@@ -13,9 +13,9 @@ import pytest
 import redcrl_jsbsim
 from redcrl_jsbsim.paths import POLICIES_DIR
 from redcrl_jsbsim.policy import read_card
-from redcrl_jsbsim.runner.evaluation import summarize
-from redcrl_jsbsim.runner.parallel_eval import iter_parallel_episodes
-from redcrl_jsbsim.runner.rollout import Policy
+from redcrl_jsbsim.episodes.evaluation import summarize
+from redcrl_jsbsim.episodes.parallel_eval import iter_parallel_episodes
+from redcrl_jsbsim.episodes.rollout import Policy
 
 SHIPPED = sorted(p.stem for p in POLICIES_DIR.glob("*.pt"))
 SEEDS = 20

@@ -14,7 +14,7 @@ import torch
 
 from redcrl_jsbsim.agent.checkpoint import load_checkpoint
 from redcrl_jsbsim.paths import PROJECT_ROOT
-from redcrl_jsbsim.runner.run_dir import RunDir
+from redcrl_jsbsim.training.run_dir import RunDir
 from agent_support import SMALL, TINY, load_script, set_flags
 from process_support import IGNORING_SIGINT
 

@@ -28,7 +28,7 @@ from agent_support import SMALL, TINY, set_flags
 from process_support import alive, children_of, wait_for
 from redcrl_jsbsim.agent.checkpoint import load_checkpoint
 from redcrl_jsbsim.paths import PROJECT_ROOT
-from redcrl_jsbsim.runner.run_dir import RunDir
+from redcrl_jsbsim.training.run_dir import RunDir
 
 DURATION_S = float(os.environ.get("REDCRL_SOAK_S", 7200))
 WORKER_KILL_S = float(os.environ.get("REDCRL_SOAK_WORKER_KILL_S", max(DURATION_S / 40, 20.0)))

@@ -21,10 +21,10 @@ from redcrl_jsbsim.agent.replay import REPLAY_KINDS, MFTEReplay, SequenceReplay
 from redcrl_jsbsim.agent.replay.stage_switch import settle_successes
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.paths import PROJECT_ROOT
-from redcrl_jsbsim.runner.rollout import EpisodeResult
-from redcrl_jsbsim.runner.training import Trainer
-from redcrl_jsbsim.runner.worker_feed import WorkerFeed
-from redcrl_jsbsim.runner.workers import EpisodeData
+from redcrl_jsbsim.episodes.rollout import EpisodeResult
+from redcrl_jsbsim.training.training import Trainer
+from redcrl_jsbsim.training.worker_feed import WorkerFeed
+from redcrl_jsbsim.episodes.workers import EpisodeData
 
 GAMMA, N, BONUS = 0.5, 3, 10.0
 #: (steps, how it ends, final distance of a success)

@@ -12,7 +12,7 @@ from pathlib import Path
 
 from redcrl_jsbsim.env import LRGDEEnv
 from redcrl_jsbsim.guidance import ScriptedGuidance
-from redcrl_jsbsim.runner import iter_episodes
+from redcrl_jsbsim.episodes import iter_episodes
 
 FIXTURE = Path(__file__).parent / "data" / "lrgde_quick_scripted_seeds_0_99.json"
 

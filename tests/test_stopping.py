@@ -15,7 +15,7 @@ from process_support import IGNORING_SIGINT, alive, children_of, wait_for
 from redcrl_jsbsim.agent.checkpoint import load_checkpoint
 from redcrl_jsbsim.commands import sweep
 from redcrl_jsbsim.paths import PROJECT_ROOT
-from redcrl_jsbsim.runner.run_dir import RunDir
+from redcrl_jsbsim.training.run_dir import RunDir
 
 ENV = {**os.environ, "PYTHONPATH": str(PROJECT_ROOT)}
 TRAIN = ["-m", "redcrl_jsbsim.commands.train", "--algo", "td3", "--scenario", str(TINY), "--seed", "2",

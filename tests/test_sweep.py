@@ -9,7 +9,7 @@ import pytest
 from agent_support import SMALL, TINY, load_script, set_flags
 from redcrl_jsbsim.agent.checkpoint import load_checkpoint
 from redcrl_jsbsim.commands import sweep
-from redcrl_jsbsim.runner.run_dir import RunDir
+from redcrl_jsbsim.training.run_dir import RunDir
 
 train_py = load_script("train")
 

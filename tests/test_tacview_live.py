@@ -17,7 +17,7 @@ from redcrl_jsbsim.export.acmi import TARGET_ID, THREAT_ID0, UAV_ID
 from redcrl_jsbsim.export.observers import TacviewObserver
 from redcrl_jsbsim.export.tacview_live import MAGIC, TacviewAddress, TacviewServer, password_hash
 from redcrl_jsbsim.guidance import ScriptedGuidance
-from redcrl_jsbsim.runner.rollout import EpisodeStart, run_episode
+from redcrl_jsbsim.episodes.rollout import EpisodeStart, run_episode
 
 
 def connect(port: int, password_hash_text: str = "0") -> tuple[socket.socket, bytes]:

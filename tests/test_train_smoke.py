@@ -10,7 +10,7 @@ import pytest
 import yaml
 
 from redcrl_jsbsim.agent.presets import PRESETS
-from redcrl_jsbsim.runner.run_dir import CSV_FIELDS
+from redcrl_jsbsim.training.run_dir import CSV_FIELDS
 from agent_support import SMALL, TINY, load_script, set_flags
 
 train = load_script("train")

@@ -22,9 +22,9 @@ from redcrl_jsbsim.agent.config import ABSENT_BEFORE_VALIDATION
 from redcrl_jsbsim.atomic import write_atomically
 from redcrl_jsbsim.paths import PROJECT_ROOT
 from redcrl_jsbsim.policy import load_policy, read_card
-from redcrl_jsbsim.runner.metrics import wilson_interval
-from redcrl_jsbsim.runner.run_dir import RunDir
-from redcrl_jsbsim.runner.validation import FAILURES, TIMING_FIELDS, better
+from redcrl_jsbsim.episodes.evaluation import wilson_interval
+from redcrl_jsbsim.training.run_dir import RunDir
+from redcrl_jsbsim.training.validation import FAILURES, TIMING_FIELDS, better
 from agent_support import SMALL, TINY, edit_checkpoint, load_script, run_cli, set_flags
 
 NEAR = PROJECT_ROOT / "tests" / "data" / "near_target.yaml"

@@ -13,7 +13,7 @@ import torch
 from agent_support import SMALL, TINY, load_script, set_flags
 from redcrl_jsbsim.agent.checkpoint import checkpoint_path, load_checkpoint
 from redcrl_jsbsim.policy import export_policy
-from redcrl_jsbsim.runner.run_dir import RunDir
+from redcrl_jsbsim.training.run_dir import RunDir
 
 
 def _train(*args: str) -> int:

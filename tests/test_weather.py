@@ -17,7 +17,7 @@ from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.flight import STILL_AIR, Atmosphere, FlightCore, FlightStatus, Gust, InitialConditions, wind_from
 from redcrl_jsbsim.guidance import ScriptedGuidance
 from redcrl_jsbsim.paths import PROJECT_ROOT
-from redcrl_jsbsim.runner import iter_episodes, run_episodes
+from redcrl_jsbsim.episodes import iter_episodes, run_episodes
 from redcrl_jsbsim.scenario import load_scenario
 
 MODERATE = Atmosphere(turbulence=3, severity=4, windspeed_20ft_mps=15.4)
@@ -166,7 +166,7 @@ def test_evaluate_exits_2_with_one_line_on_bad_weather_and_sensor_values(tmp_pat
 
 
 def test_sweep_over_a_scenario_key_flies_the_same_seeds_per_value(tmp_path: Path) -> None:
-    from redcrl_jsbsim.runner.sweep import parse_sweep, scenario_sweep, sweep_table
+    from redcrl_jsbsim.experiments.axis import parse_sweep, scenario_sweep, sweep_table
 
     key, values = parse_sweep("atmosphere.turbulence.severity=light,severe")
     assert (key, values) == ("atmosphere.turbulence.severity", ["light", "severe"])

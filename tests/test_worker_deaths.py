@@ -24,10 +24,10 @@ from process_support import alive, children_of
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.guidance import ScriptedGuidance
 from redcrl_jsbsim.paths import PROJECT_ROOT
-from redcrl_jsbsim.runner import iter_episodes
-from redcrl_jsbsim.runner.parallel_eval import iter_parallel_episodes
-from redcrl_jsbsim.runner.rollout import env_for
-from redcrl_jsbsim.runner.run_dir import RunDir
+from redcrl_jsbsim.episodes import iter_episodes
+from redcrl_jsbsim.episodes.parallel_eval import iter_parallel_episodes
+from redcrl_jsbsim.episodes.rollout import env_for
+from redcrl_jsbsim.training.run_dir import RunDir
 
 train_py = load_script("train")
 evaluate_py = load_script("evaluate")

@@ -19,10 +19,10 @@ from redcrl_jsbsim.agent.presets import make_config
 from redcrl_jsbsim.export.recording import load_recording
 from redcrl_jsbsim.export.verify import compare, resimulate
 from redcrl_jsbsim.paths import PROJECT_ROOT
-from redcrl_jsbsim.runner.process_pool import ProcessPool
-from redcrl_jsbsim.runner.run_dir import RunDir
-from redcrl_jsbsim.runner.training import Trainer, train
-from redcrl_jsbsim.runner.worker_feed import WorkerFeed
+from redcrl_jsbsim.episodes.process_pool import ProcessPool
+from redcrl_jsbsim.training.run_dir import RunDir
+from redcrl_jsbsim.training.training import Trainer, train
+from redcrl_jsbsim.training.worker_feed import WorkerFeed
 
 train_py = load_script("train")
 evaluate_py = load_script("evaluate")

@@ -53,7 +53,7 @@ class Agent:
     def __init__(self, config: AgentConfig, obs_dim: int, act_dim: int, device: torch.device,
                  seed: int | np.random.SeedSequence) -> None:
         """``seed``: an int (taken as ``SeedSequence(seed)``) or the SeedSequence the noise, learner and network
-        init seeds are drawn from (a training run passes its own child, :mod:`redcrl_jsbsim.runner.seeding`)."""
+        init seeds are drawn from (a training run passes its own child, :mod:`redcrl_jsbsim.episodes.seeding`)."""
         self.config = config
         self.obs_dim, self.act_dim = int(obs_dim), int(act_dim)
         self.device = device

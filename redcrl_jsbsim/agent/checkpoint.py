@@ -27,7 +27,7 @@ VERSION = 1
 CHECKPOINT_DIR = "ckpt"
 CHECKPOINT_FILE = "latest.pt"
 BEST_FILE = "best.pt"
-"""RUN_DIR/ckpt/best.pt: the best validated policy of a run (runner/validation.py), a checkpoint without replay."""
+"""RUN_DIR/ckpt/best.pt: the best validated policy of a run (training/validation.py), a checkpoint without replay."""
 _NDARRAY = "__ndarray__"
 REQUIRED_KEYS = ("format", "version", "algo", "obs_dim", "act_dim", "config", "agent")
 POLICY_KEYS = ("format", "version", "algo", "obs_dim", "act_dim", "config", "actor", "card")

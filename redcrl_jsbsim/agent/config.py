@@ -181,7 +181,7 @@ class AgentConfig:
     torch_threads: int = 1
     """torch.set_num_threads on CPU: small networks are fastest single-threaded and leave a core to JSBSim."""
 
-    # --- validation, best policy, early stopping (runner/validation.py; docs/guide/validation.md) -----------
+    # --- validation, best policy, early stopping (training/validation.py; docs/guide/validation.md) -----------
     validate_every: int = 20
     """Training episodes between validations (0 = off): the acting actor, without exploration noise, plays
     ``validation_episodes`` episodes at the scenario's own R_det; the result is applied ``validate_every``
@@ -282,7 +282,7 @@ def apply_overrides(config: AgentConfig, overrides: dict[str, Any], source: str 
 
 _BIG = 10**9
 VALIDATION_SEEDS = range(3000, 4000)
-"""Env seeds of validation episodes: disjoint from training (hashed, runner/seeding.py), test (1000..1099),
+"""Env seeds of validation episodes: disjoint from training (hashed, episodes/seeding.py), test (1000..1099),
 the shipped policies' selection (2000..2149) and shipped-policy test (5000..5019) seeds."""
 #: Integer fields: (smallest, largest) value. Upper bounds keep a typo from allocating or looping for hours.
 INT_RANGES: dict[str, tuple[int, int]] = {

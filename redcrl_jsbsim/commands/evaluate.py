@@ -33,13 +33,13 @@ from redcrl_jsbsim.errors import ConfigError, WorkerFailure
 from redcrl_jsbsim.guidance import RandomPolicy, ScriptedGuidance
 from redcrl_jsbsim.paths import RUNS_DIR
 from redcrl_jsbsim.policy import acting_file
-from redcrl_jsbsim.runner import EpisodeObserver, EpisodeResult, Policy, format_summary, iter_episodes, summarize
-from redcrl_jsbsim.runner.comparison import write_comparison
-from redcrl_jsbsim.runner.evaluation import with_progress, write_evaluation
-from redcrl_jsbsim.runner.parallel_eval import iter_parallel_episodes
-from redcrl_jsbsim.runner.rollout import env_for
-from redcrl_jsbsim.runner.plots import plot_sweep
-from redcrl_jsbsim.runner.sweep import parse_range, parse_sweep, scenario_sweep, sweep_json, sweep_table, threat_sweep
+from redcrl_jsbsim.episodes import EpisodeObserver, EpisodeResult, Policy, format_summary, iter_episodes, summarize
+from redcrl_jsbsim.experiments.comparison import write_comparison
+from redcrl_jsbsim.episodes.evaluation import with_progress, write_evaluation
+from redcrl_jsbsim.episodes.parallel_eval import iter_parallel_episodes
+from redcrl_jsbsim.episodes.rollout import env_for
+from redcrl_jsbsim.experiments.plots import plot_sweep
+from redcrl_jsbsim.experiments.axis import parse_range, parse_sweep, scenario_sweep, sweep_json, sweep_table, threat_sweep
 from redcrl_jsbsim.scenario.schema import MAX_THREATS
 from redcrl_jsbsim.validate import MAX_SEED, check_output_dir
 

@@ -88,7 +88,7 @@ def fly(args: argparse.Namespace) -> int:
     # the heavy imports (torch, JSBSim) come after the signal handlers are in place
     from redcrl_jsbsim.commands import evaluate
     from redcrl_jsbsim.export.live import EpisodeRestart, OperatorPolicy
-    from redcrl_jsbsim.runner.rollout import EpisodeStart, env_for, run_episode
+    from redcrl_jsbsim.episodes.rollout import EpisodeStart, env_for, run_episode
     from redcrl_jsbsim.export.mavlink_transport import parse_endpoint
     from redcrl_jsbsim.export.operator_link import EnvOperator
 

@@ -14,11 +14,11 @@ from tqdm import tqdm
 
 from redcrl_jsbsim.cli import non_negative_int, positive_int
 from redcrl_jsbsim.errors import ConfigError
-from redcrl_jsbsim.runner.rollout import EpisodeObserver
-from redcrl_jsbsim.runner.run_dir import RunDir
-from redcrl_jsbsim.runner.training import Trainer
-from redcrl_jsbsim.runner.validators import Validator, local_validator
-from redcrl_jsbsim.runner.worker_feed import WorkerFeed
+from redcrl_jsbsim.episodes.rollout import EpisodeObserver
+from redcrl_jsbsim.training.run_dir import RunDir
+from redcrl_jsbsim.training.training import Trainer
+from redcrl_jsbsim.episodes.validators import Validator, local_validator
+from redcrl_jsbsim.training.worker_feed import WorkerFeed
 
 RECORDINGS_DIR = "episodes"
 """Where ``--record-every`` puts the training episodes inside the run directory."""
@@ -60,7 +60,7 @@ def check_rollout_arguments(args: argparse.Namespace) -> None:
 def check_worker_arguments(args: argparse.Namespace) -> None:
     """ConfigError for a bad --workers / --backend / --ray-address combination (the address's form only)."""
     if args.backend == "ray":
-        from redcrl_jsbsim.runner import ray_pool
+        from redcrl_jsbsim.episodes import ray_pool
 
         if not args.workers:
             raise ConfigError(None, "--workers", "at least 1 with --backend ray")
@@ -89,7 +89,7 @@ def backend_session(args: argparse.Namespace) -> ContextManager[object]:
     before anything is written; leaving the context shuts down what was started here."""
     if args.backend != "ray":
         return contextlib.nullcontext()
-    from redcrl_jsbsim.runner import ray_pool
+    from redcrl_jsbsim.episodes import ray_pool
 
     return ray_pool.session(args.ray_address)
 
@@ -108,11 +108,11 @@ def open_feed(trainer: Trainer, run_dir: RunDir, args: argparse.Namespace) -> Co
     observers = None if args.record_every is None else functools.partial(
         worker_recorders, str(run_dir.path / RECORDINGS_DIR), args.record_every)
     if args.backend == "ray":
-        from redcrl_jsbsim.runner.ray_pool import RayPool
+        from redcrl_jsbsim.episodes.ray_pool import RayPool
 
         pool: Any = functools.partial(RayPool, address=args.ray_address)
     else:
-        from redcrl_jsbsim.runner.process_pool import ProcessPool
+        from redcrl_jsbsim.episodes.process_pool import ProcessPool
 
         pool = ProcessPool
     return WorkerFeed(trainer, args.workers, pool, observers=observers)
@@ -124,7 +124,7 @@ def open_validator(trainer: Trainer, args: argparse.Namespace) -> Validator | No
     if not trainer.config.validate_every:
         return None
     if args.backend == "ray":
-        from redcrl_jsbsim.runner.ray_pool import ray_validator
+        from redcrl_jsbsim.episodes.ray_pool import ray_validator
 
         return ray_validator(trainer.config, args.workers)
     return local_validator(trainer.config, args.workers, tqdm.write)

@@ -5,7 +5,7 @@
 
 Runs go to OUT/<algo>_seed<S> and run as separate train.py processes, as many at once as ``--parallel``
 (default: the cores this process may use), or with ``--runs-on ray`` as Ray tasks of 1 + ``--workers`` CPUs
-each, on a local Ray or the cluster of ``--ray-address`` (runner.sweep_ray; every node must see OUT).
+each, on a local Ray or the cluster of ``--ray-address`` (experiments.sweep_ray; every node must see OUT).
 A finished run (its checkpoint has the episodes, or the minutes) is skipped, an interrupted one is resumed
 (``--resume``), so the same command continues a stopped sweep.
 Each run's output goes to OUT/<algo>_seed<S>.log. At the end OUT gets what ``evaluate.py --runs`` writes
@@ -34,11 +34,11 @@ from redcrl_jsbsim.commands.rollout_options import add_worker_arguments, backend
 from redcrl_jsbsim.commands.train import parse_set
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.locking import FolderLock
-from redcrl_jsbsim.runner import ray_pool
-from redcrl_jsbsim.runner.comparison import write_comparison
-from redcrl_jsbsim.runner.run_dir import RunDir
-from redcrl_jsbsim.runner.run_process import start_train
-from redcrl_jsbsim.runner.sweep_ray import check_fits, run_on_ray
+from redcrl_jsbsim.episodes import ray_pool
+from redcrl_jsbsim.experiments.comparison import write_comparison
+from redcrl_jsbsim.training.run_dir import RunDir
+from redcrl_jsbsim.experiments.run_process import start_train
+from redcrl_jsbsim.experiments.sweep_ray import check_fits, run_on_ray
 from redcrl_jsbsim.scenario import load_scenario
 from redcrl_jsbsim.validate import MAX_SEED
 

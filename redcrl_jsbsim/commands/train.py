@@ -37,13 +37,13 @@ from redcrl_jsbsim.commands.rollout_options import (
 )
 from redcrl_jsbsim.errors import ConfigError, WorkerFailure
 from redcrl_jsbsim.paths import CONFIGS_DIR, RUNS_DIR, named_file
-from redcrl_jsbsim.runner.metrics import training_metrics
-from redcrl_jsbsim.runner.resume import check_matches, check_run_fields, read_episode_rows, read_run_config
-from redcrl_jsbsim.runner.run_dir import RunDir, check_new_run_dir, default_run_dir
-from redcrl_jsbsim.runner.tb_events import trim_events
-from redcrl_jsbsim.runner.training import Trainer, train
-from redcrl_jsbsim.runner.validation import BEST_POLICY_FILE
-from redcrl_jsbsim.runner.warm_start import warm_start
+from redcrl_jsbsim.experiments.metrics import training_metrics
+from redcrl_jsbsim.training.resume import check_matches, check_run_fields, read_episode_rows, read_run_config
+from redcrl_jsbsim.training.run_dir import RunDir, check_new_run_dir, default_run_dir
+from redcrl_jsbsim.training.tb_events import trim_events
+from redcrl_jsbsim.training.training import Trainer, train
+from redcrl_jsbsim.training.validation import BEST_POLICY_FILE
+from redcrl_jsbsim.training.warm_start import warm_start
 from redcrl_jsbsim.safe_yaml import parse_yaml, read_mapping
 from redcrl_jsbsim.validate import check_seed
 
@@ -189,7 +189,7 @@ def _new_run(args: argparse.Namespace, held: contextlib.ExitStack) -> tuple[Trai
 
 def _warm_start(trainer: Trainer, run: dict[str, Any]) -> None:
     """``--init-from`` (and ``--init-replay``): the new run starts from another run's networks and buffer
-    (:mod:`~redcrl_jsbsim.runner.warm_start`)."""
+    (:mod:`~redcrl_jsbsim.training.warm_start`)."""
     if run.get("init_from"):
         trainer.init_from = warm_start(trainer, run["init_from"], bool(run.get("init_replay")))
 

@@ -3,7 +3,7 @@
 - :mod:`~redcrl_jsbsim.export.recording`: the episode file format (``load_recording``, ``save_recording``).
 - :mod:`~redcrl_jsbsim.export.capture`: env snapshots -> recording tables.
 - :mod:`~redcrl_jsbsim.export.observers`: ``EpisodeRecorder`` and ``MavlinkObserver`` for
-  :func:`redcrl_jsbsim.runner.iter_episodes` (``evaluate.py --record / --mavlink``).
+  :func:`redcrl_jsbsim.episodes.iter_episodes` (``evaluate.py --record / --mavlink``).
 - :mod:`~redcrl_jsbsim.export.events`: sector / outcome / stage events from the env's ``info``.
 - :mod:`~redcrl_jsbsim.export.acmi`, :mod:`~redcrl_jsbsim.export.tacview_csv`: Tacview files.
 - :mod:`~redcrl_jsbsim.export.mavlink_transport`, :mod:`~redcrl_jsbsim.export.mavlink_link`,

@@ -1,4 +1,4 @@
-"""Episode observers (see runner.rollout.EpisodeObserver): the episode recorder, the live MAVLink link and the
+"""Episode observers (see episodes.rollout.EpisodeObserver): the episode recorder, the live MAVLink link and the
 live Tacview stream."""
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ from redcrl_jsbsim.export.software import describe_software, software_versions
 from redcrl_jsbsim.export.tacview_live import TacviewServer
 
 if TYPE_CHECKING:  # the observer protocol's start record; runner never imports export
-    from redcrl_jsbsim.runner.rollout import EpisodeStart
+    from redcrl_jsbsim.episodes.rollout import EpisodeStart
 
 
 def episode_file_name(episode: int, seed: int | None) -> str:

@@ -38,7 +38,7 @@ class GuidanceGains:
 
 
 class ScriptedGuidance:
-    """A :class:`~redcrl_jsbsim.runner.evaluation.Policy` that needs no training."""
+    """A :class:`~redcrl_jsbsim.episodes.evaluation.Policy` that needs no training."""
 
     def __init__(self, scale: ObservationScale, safety_radius_m: float, decision_period_s: float,
                  gains: GuidanceGains = GuidanceGains()) -> None:

@@ -18,8 +18,8 @@ from typing import Any
 import yaml
 
 from redcrl_jsbsim.errors import ConfigError
-from redcrl_jsbsim.runner.evaluation import EvaluationSummary, summarize
-from redcrl_jsbsim.runner.rollout import EpisodeResult
+from redcrl_jsbsim.episodes.evaluation import EvaluationSummary, summarize
+from redcrl_jsbsim.episodes.rollout import EpisodeResult
 from redcrl_jsbsim.scenario import load_scenario
 from redcrl_jsbsim.scenario.schema import MAX_THREATS
 

@@ -21,11 +21,11 @@ from redcrl_jsbsim.agent.presets import ABLATION_CASES, DISPLAY_NAMES, PRESETS
 from redcrl_jsbsim.atomic import write_atomically
 from redcrl_jsbsim.env.make import env_for
 from redcrl_jsbsim.errors import ConfigError
-from redcrl_jsbsim.runner.evaluation import iter_episodes, summarize
-from redcrl_jsbsim.runner.metrics import TrainingMetrics, dsr_curve, training_metrics
-from redcrl_jsbsim.runner.plots import plot_dsr_curves
-from redcrl_jsbsim.runner.report import AblationCase, ablation_table, sr_table, training_table
-from redcrl_jsbsim.runner.run_dir import RunDir
+from redcrl_jsbsim.episodes.evaluation import iter_episodes, summarize
+from redcrl_jsbsim.experiments.metrics import TrainingMetrics, dsr_curve, training_metrics
+from redcrl_jsbsim.experiments.plots import plot_dsr_curves
+from redcrl_jsbsim.experiments.report import AblationCase, ablation_table, sr_table, training_table
+from redcrl_jsbsim.training.run_dir import RunDir
 
 #: First env seed of the test episodes of Table 3 (training seeds come from episode_seed, a different stream).
 TEST_SEED = 1_000_000

@@ -1,4 +1,4 @@
-"""Evaluate a policy over seeded episodes (played by :func:`~redcrl_jsbsim.runner.rollout.run_episode`) and
+"""Evaluate a policy over seeded episodes (played by :func:`~redcrl_jsbsim.episodes.rollout.run_episode`) and
 summarise them.
 
 Episode ``i`` of a run with seed ``s`` is reset with seed ``s + i``, so any
@@ -19,9 +19,8 @@ import numpy as np
 from tqdm import tqdm
 
 from redcrl_jsbsim.atomic import write_atomically
-from redcrl_jsbsim.runner.metrics import wilson_interval
-from redcrl_jsbsim.runner.run_dir import CsvLog
-from redcrl_jsbsim.runner.rollout import EpisodeObserver, EpisodeResult, EpisodeStart, Policy, run_episode
+from redcrl_jsbsim.csv_log import CsvLog
+from redcrl_jsbsim.episodes.rollout import EpisodeObserver, EpisodeResult, EpisodeStart, Policy, run_episode
 
 
 class EvaluationSummary(NamedTuple):
@@ -125,3 +124,17 @@ def write_evaluation(out: Path, results: Sequence[EpisodeResult], about: dict[st
                "sr_high": finite(high)}
     text = json.dumps(summary, indent=2) + "\n"
     return [episodes.path, write_atomically(out / "summary.json", lambda f: f.write(text.encode()))]
+
+
+Z95 = 1.959963984540054
+"""The normal quantile of a two-sided 95 % interval."""
+
+
+def wilson_interval(successes: int, n: int, z: float = Z95) -> tuple[float, float]:
+    """The Wilson score interval of a success rate ``successes / n`` (95 % by default; NaN for n = 0)."""
+    if n == 0:
+        return math.nan, math.nan
+    p, z2 = successes / n, z * z
+    centre = (p + z2 / (2 * n)) / (1 + z2 / n)
+    half = z / (1 + z2 / n) * math.sqrt(p * (1 - p) / n + z2 / (4 * n * n))
+    return max(0.0, centre - half), min(1.0, centre + half)

@@ -12,7 +12,7 @@ purpose             spawn_key                   stream
 :data:`REPLAY`      ``(3,)``                    the replay sampler's Generator
 ==================  ==========================  =====================================================
 
-Validation episodes (:mod:`~redcrl_jsbsim.runner.validation`) are not drawn from the run's seed: they are the
+Validation episodes (:mod:`~redcrl_jsbsim.training.validation`) are not drawn from the run's seed: they are the
 fixed env seeds ``validation_seed + i`` inside :data:`VALIDATION_SEEDS` (3000..3999), the same for every run,
 so validations of different runs compare; no test set of the project uses them (tests 1000..1099, the shipped
 policies' selection 2000..2149, their test 5000..5019), and validation draws nothing from the streams above.

@@ -1,9 +1,9 @@
 """Validation inside training, the best policy kept, early stopping.
 
 Every ``validate_every`` training episodes the learner takes a snapshot of its agent (the acting actor: the
-EMA actor when ``actor_ema_tau`` > 0) and hands it to a :mod:`validator <redcrl_jsbsim.runner.validators>`,
+EMA actor when ``actor_ema_tau`` > 0) and hands it to a :mod:`validator <redcrl_jsbsim.episodes.validators>`,
 which plays ``validation_episodes`` deterministic episodes (no exploration noise) at the scenario's own R_det
-on the fixed seeds ``validation_seed + i`` (3000..3999, :mod:`~redcrl_jsbsim.runner.seeding`) while the
+on the fixed seeds ``validation_seed + i`` (3000..3999, :mod:`~redcrl_jsbsim.episodes.seeding`) while the
 learner goes on. A validation started at episode ``k`` is applied at episode ``k + validate_every`` (the learner
 waits there only if it is not done yet) and once more at the end of the run (a last snapshot is validated
 there and waited for): its row goes to ``validation.csv``, its scalars to TensorBoard (``eval/``), and if it is
@@ -34,14 +34,14 @@ from redcrl_jsbsim.agent.agent import Agent
 from redcrl_jsbsim.agent.checkpoint import BEST_FILE, load_checkpoint, write_checkpoint
 from redcrl_jsbsim.agent.config import AgentConfig
 from redcrl_jsbsim.atomic import write_atomically
+from redcrl_jsbsim.csv_log import CsvLog
 from redcrl_jsbsim.env.termination import REASONS
+from redcrl_jsbsim.episodes.evaluation import summarize, wilson_interval
+from redcrl_jsbsim.episodes.validators import Validator, validation_job
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.policy import export_policy, read_card
-from redcrl_jsbsim.runner.evaluation import summarize
-from redcrl_jsbsim.runner.metrics import wilson_interval
-from redcrl_jsbsim.runner.run_dir import CsvLog, RunDir
-from redcrl_jsbsim.runner.tb_events import EventLog
-from redcrl_jsbsim.runner.validators import Validator, validation_job
+from redcrl_jsbsim.training.run_dir import RunDir
+from redcrl_jsbsim.training.tb_events import EventLog
 
 VALIDATION_CSV = "validation.csv"
 BEST_POLICY_FILE = "best_policy.pt"
@@ -96,7 +96,7 @@ class ValidationState:
 
 
 class ValidatedRun(Protocol):
-    """What validation uses of its :class:`~redcrl_jsbsim.runner.training.Trainer`."""
+    """What validation uses of its :class:`~redcrl_jsbsim.training.training.Trainer`."""
 
     config: AgentConfig
     agent: Agent
@@ -115,7 +115,7 @@ class ValidatedRun(Protocol):
         """The checkpoint's ``run`` section."""
 
 class Validation:
-    """Drives a run's validations from :func:`~redcrl_jsbsim.runner.training.train`; close it to end its
+    """Drives a run's validations from :func:`~redcrl_jsbsim.training.training.train`; close it to end its
     validator."""
 
     def __init__(self, trainer: ValidatedRun, run: RunDir, validator: Validator) -> None:

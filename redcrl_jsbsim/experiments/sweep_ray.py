@@ -1,7 +1,7 @@
 """The runs of a sweep as Ray tasks (``python -m redcrl_jsbsim.sweep --runs-on ray [--ray-address ADDR]``).
 
 Each run is one task asking for 1 + ``--workers`` CPUs: on whichever node Ray places it, the task starts the
-same ``train.py`` argv the local sweep would (runner.run_process: its own session, ends with the task) with
+same ``train.py`` argv the local sweep would (experiments.run_process: its own session, ends with the task) with
 its output in OUT/<run>.log, and waits for it. Ray queues the tasks until a node has the CPUs free.
 
 The runs write OUT/<run> on their node, so with a real cluster OUT must be a path every node sees (a shared
@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import Any
 
 from redcrl_jsbsim.errors import ConfigError
-from redcrl_jsbsim.runner.run_process import start_train
+from redcrl_jsbsim.experiments.run_process import start_train
 
 TOKEN_FILE = ".sweep_node_check"
 """In OUT while the sweep runs: a task whose node reads the same token sees OUT."""

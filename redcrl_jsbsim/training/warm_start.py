@@ -24,7 +24,7 @@ from redcrl_jsbsim.agent.learner import Learner
 from redcrl_jsbsim.errors import ConfigError
 
 if TYPE_CHECKING:
-    from redcrl_jsbsim.runner.training import Trainer
+    from redcrl_jsbsim.training.training import Trainer
 
 SHAPE_FIELDS = ("learner", "network", "history_len", "o1_dim", "hidden", "lstm_hidden", "actor_lstm_layers",
                 "critic_lstm_layers", "o1_hidden", "n_critics")

@@ -1,6 +1,6 @@
 """Training episodes from rollout workers: the learner keeps learning while the workers play.
 
-:class:`WorkerFeed` is an ``EpisodeFeed`` for :func:`~redcrl_jsbsim.runner.training.train`. Between
+:class:`WorkerFeed` is an ``EpisodeFeed`` for :func:`~redcrl_jsbsim.training.training.train`. Between
 finished episodes it makes TD3 updates from the replay, as many as the in-process loop would have made for
 the steps received (one every ``update_every`` steps after ``learning_starts``), and it makes all of them
 before it takes the next episode, so the replay ratio is the in-process one at episode granularity (neither
@@ -8,7 +8,7 @@ above it nor, with a learner slower than its workers, below it); it waits for ep
 is spent. A worker whose episode is not taken waits on its full pipe (or, on Ray, for its next call), so
 workers run at most an episode or two ahead of the learner. Every ``sync_every``
 updates, and whenever the curriculum changes stage, the workers get the new acting weights, the noise
-schedule and R_det (:class:`~redcrl_jsbsim.runner.workers.WorkerState`). Finished episodes are stored
+schedule and R_det (:class:`~redcrl_jsbsim.episodes.workers.WorkerState`). Finished episodes are stored
 whole (``replay.add_episode``) and booked in the order they finish, each with the weight version that acted.
 Runs with workers are not bit-for-bit reproducible (the order of arrival depends on timing); ``--workers 0``
 stays so.
@@ -23,17 +23,17 @@ from typing import Any, Protocol
 
 from tqdm import tqdm
 
-from redcrl_jsbsim.runner.rollout import EpisodeObserver
-from redcrl_jsbsim.runner.train_log import EpisodeSummary
-from redcrl_jsbsim.runner.training import Trainer
-from redcrl_jsbsim.runner.workers import EpisodeData, WorkerSpec, WorkerState, actor_arrays
+from redcrl_jsbsim.episodes.rollout import EpisodeObserver
+from redcrl_jsbsim.training.train_log import EpisodeSummary
+from redcrl_jsbsim.training.training import Trainer
+from redcrl_jsbsim.episodes.workers import EpisodeData, WorkerSpec, WorkerState, actor_arrays
 
 IDLE_WAIT_S = 0.05
 """How long the learner waits for an episode when it has no update left to make."""
 
 
 class WorkerPool(Protocol):
-    """Local processes (runner.process_pool) or Ray actors (runner.ray_pool)."""
+    """Local processes (episodes.process_pool) or Ray actors (episodes.ray_pool)."""
 
     def publish(self, state: WorkerState) -> None: ...
 

@@ -12,11 +12,11 @@ import numpy as np
 
 from redcrl_jsbsim.agent.config import AgentConfig
 from redcrl_jsbsim.agent.replay import SequenceReplay
-from redcrl_jsbsim.runner.rollout import EpisodeStart
+from redcrl_jsbsim.episodes.rollout import EpisodeStart
 
 
 class LearningRun(Protocol):
-    """What the in-process learner uses of its :class:`~redcrl_jsbsim.runner.training.Trainer`."""
+    """What the in-process learner uses of its :class:`~redcrl_jsbsim.training.training.Trainer`."""
 
     config: AgentConfig
     replay: SequenceReplay

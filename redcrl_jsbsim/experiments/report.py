@@ -13,7 +13,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping, Sequence
 from typing import NamedTuple
 
-from redcrl_jsbsim.runner.metrics import Aggregate, TrainingMetrics, aggregate
+from redcrl_jsbsim.experiments.metrics import Aggregate, TrainingMetrics, aggregate
 
 
 def _rate(a: Aggregate) -> str:

@@ -7,16 +7,16 @@ sampler and hands the |TD| back as new priorities (MFTE re-scores the whole
 buffer every ``rescore_every`` updates), and at episode end the curriculum
 records the outcome and may switch stage.
 
-Seeding block: one ``seed`` makes everything, each stream its own child of it (:mod:`~redcrl_jsbsim.runner.seeding`):
+Seeding block: one ``seed`` makes everything, each stream its own child of it (:mod:`~redcrl_jsbsim.episodes.seeding`):
 the agent's network init, noise and smoothing streams (:class:`~redcrl_jsbsim.agent.agent.Agent`), the replay
 sampler's Generator, and the env seed of episode ``e``, a pure function of ``(seed, e)``, so no env RNG state
 needs saving. Checkpoints hold every stream and the scheme (``run.seeding``; without it: the legacy one), so a
 run resumed from a checkpoint written at an episode end continues bit for bit (on CPU).
 
-Episodes are played by :func:`~redcrl_jsbsim.runner.rollout.run_episode`, the loop every episode of the
+Episodes are played by :func:`~redcrl_jsbsim.episodes.rollout.run_episode`, the loop every episode of the
 project goes through: the in-process learner is one of its observers (the recorder and the MAVLink link of
 ``train.py --record-every / --mavlink`` are others, in :attr:`Trainer.observers`). Rollout workers
-(:mod:`redcrl_jsbsim.runner.worker_feed`) replace :meth:`Trainer.run_episode` with whole episodes played
+(:mod:`redcrl_jsbsim.training.worker_feed`) replace :meth:`Trainer.run_episode` with whole episodes played
 elsewhere; :meth:`Trainer.finish_episode` books them the same way.
 
 Ctrl-C or SIGTERM (:mod:`redcrl_jsbsim.stopping`): the first one lets the current episode finish as it would
@@ -50,15 +50,15 @@ from redcrl_jsbsim.agent.td3 import UpdateResult
 from redcrl_jsbsim.atomic import write_atomically
 from redcrl_jsbsim.stopping import Graceful
 from redcrl_jsbsim.errors import ConfigError
-from redcrl_jsbsim.runner.in_process import InProcessLearning
-from redcrl_jsbsim.runner.rollout import EpisodeObserver, EpisodeResult, EpisodeStart, env_for, run_episode
-from redcrl_jsbsim.runner.resume import check_run_fields
-from redcrl_jsbsim.runner.run_dir import RunDir
-from redcrl_jsbsim.runner.seeding import SCHEME, agent_seeds, episode_seed, replay_seeds
-from redcrl_jsbsim.runner.tb_events import EventLog
-from redcrl_jsbsim.runner.train_log import EpisodeSummary, episode_scalars
-from redcrl_jsbsim.runner.validation import Validation, ValidationState
-from redcrl_jsbsim.runner.validators import Validator, local_validator
+from redcrl_jsbsim.training.in_process import InProcessLearning
+from redcrl_jsbsim.episodes.rollout import EpisodeObserver, EpisodeResult, EpisodeStart, env_for, run_episode
+from redcrl_jsbsim.training.resume import check_run_fields
+from redcrl_jsbsim.training.run_dir import RunDir
+from redcrl_jsbsim.episodes.seeding import SCHEME, agent_seeds, episode_seed, replay_seeds
+from redcrl_jsbsim.training.tb_events import EventLog
+from redcrl_jsbsim.training.train_log import EpisodeSummary, episode_scalars
+from redcrl_jsbsim.training.validation import Validation, ValidationState
+from redcrl_jsbsim.episodes.validators import Validator, local_validator
 
 
 class Trainer:
@@ -85,9 +85,9 @@ class Trainer:
         """What the run trains on; a resume refuses a scenario file whose content changed."""
         self.seed = int(seed)
         self.seeding = seeding
-        """The seeding scheme (:mod:`~redcrl_jsbsim.runner.seeding`): the current one, or a resumed run's own."""
+        """The seeding scheme (:mod:`~redcrl_jsbsim.episodes.seeding`): the current one, or a resumed run's own."""
         self.init_from: str | None = None
-        """The checkpoint or policy file the networks started from (:mod:`~redcrl_jsbsim.runner.warm_start`)."""
+        """The checkpoint or policy file the networks started from (:mod:`~redcrl_jsbsim.training.warm_start`)."""
         obs_dim = self.env.observation_space.shape[0]
         act_dim = self.env.action_space.shape[0]
         self.agent = Agent(config, obs_dim, act_dim, device, agent_seeds(self.seed, seeding))
@@ -110,7 +110,7 @@ class Trainer:
         self.worker_starts = 0
         """Rollout workers started over all sessions (each start gets its own seeds)."""
         self.validation = ValidationState()
-        """The bookkeeping of the run's validations (:mod:`~redcrl_jsbsim.runner.validation`)."""
+        """The bookkeeping of the run's validations (:mod:`~redcrl_jsbsim.training.validation`)."""
         self._learning = InProcessLearning(self)
         self._loss_sums = np.zeros(3)
         self._loss_counts = np.zeros(3)
@@ -268,7 +268,7 @@ def train(trainer: Trainer, run: RunDir, episodes: int, progress: bool = True, m
     reaches ``max_wall_s``, or until validation stops it early; returns "done", "out of time", "early stop" or
     "interrupted" (a checkpoint is written in all four). Episodes come from ``feed`` (rollout workers) or, by
     default, from the trainer itself; validations (``validate_every`` > 0) are played by ``validator``, by default
-    on this machine's spare cores (:func:`~redcrl_jsbsim.runner.validators.local_validator`)."""
+    on this machine's spare cores (:func:`~redcrl_jsbsim.episodes.validators.local_validator`)."""
     feed = feed or trainer
     cfg = trainer.config
     events = EventLog(run.tb_dir)

@@ -1,10 +1,10 @@
 """Where a training run's validations are played: evaluation processes beside the learner, or the learner's
-own process when no core is spare (Ray actors: :class:`~redcrl_jsbsim.runner.ray_pool.RayValidator`).
+own process when no core is spare (Ray actors: :class:`~redcrl_jsbsim.episodes.ray_pool.RayValidator`).
 
 A validator plays one :class:`ValidationJob` at a time: :meth:`start` hands it over and returns at once (the
 in-process one plays it there and then), :meth:`result` waits for its episodes, in seed order. Each job is a
 deterministic policy on fixed seeds, so every validator gives the same results for it
-(:mod:`~redcrl_jsbsim.runner.parallel_eval`): where it ran never changes a run.
+(:mod:`~redcrl_jsbsim.episodes.parallel_eval`): where it ran never changes a run.
 """
 
 from __future__ import annotations
@@ -21,9 +21,9 @@ import torch
 
 from redcrl_jsbsim.agent.agent import Agent
 from redcrl_jsbsim.agent.config import AgentConfig, apply_overrides
-from redcrl_jsbsim.runner.evaluation import iter_episodes
-from redcrl_jsbsim.runner.parallel_eval import iter_parallel_episodes
-from redcrl_jsbsim.runner.rollout import EpisodeResult, env_for
+from redcrl_jsbsim.episodes.evaluation import iter_episodes
+from redcrl_jsbsim.episodes.parallel_eval import iter_parallel_episodes
+from redcrl_jsbsim.episodes.rollout import EpisodeResult, env_for
 
 
 class ValidationJob(NamedTuple):

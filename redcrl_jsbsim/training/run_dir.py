@@ -6,7 +6,7 @@
     RUN_DIR/episodes.csv       one row per finished episode (CSV_FIELDS)
     RUN_DIR/tb/                TensorBoard event files (train/, charts/, losses/, curriculum/, replay/)
     RUN_DIR/ckpt/latest.pt     the latest checkpoint (written atomically)
-    RUN_DIR/validation.csv     one row per validation (runner/validation.py)
+    RUN_DIR/validation.csv     one row per validation (training/validation.py)
     RUN_DIR/ckpt/best.pt       the best validated policy's checkpoint (no replay) and
     RUN_DIR/best_policy.pt     its policy file, with the validation in its model card
     RUN_DIR/.lock              pid, host and command of the process using the run (redcrl_jsbsim.locking)
@@ -17,8 +17,6 @@ cannot be created or already holds a run, before anything is written.
 
 from __future__ import annotations
 
-import csv
-import io
 import os
 from collections.abc import Sequence
 from pathlib import Path
@@ -27,7 +25,8 @@ from typing import Any
 import yaml
 
 from redcrl_jsbsim.agent.checkpoint import checkpoint_path
-from redcrl_jsbsim.atomic import append_durably, write_atomically
+from redcrl_jsbsim.atomic import write_atomically
+from redcrl_jsbsim.csv_log import CsvLog
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.locking import FolderLock
 from redcrl_jsbsim.safe_yaml import read_mapping
@@ -113,38 +112,3 @@ class RunDir:
     def append_csv(self, row: dict[str, Any]) -> None:
         """One finished episode, appended whole and fsynced (a failed write leaves the file as it was)."""
         self.episodes_log.append(row)
-
-
-class CsvLog:
-    """A CSV file of fixed columns that grows a row at a time (episodes.csv, validation.csv)."""
-
-    def __init__(self, path: Path, fields: Sequence[str]) -> None:
-        self.path = path
-        self.fields = tuple(fields)
-
-    def read(self) -> list[dict[str, str]]:
-        """The rows as written (strings); [] when absent."""
-        if not self.path.is_file():
-            return []
-        try:
-            with open(self.path, newline="", encoding="utf-8") as f:
-                return list(csv.DictReader(f))
-        except (OSError, UnicodeDecodeError, csv.Error) as exc:
-            raise ConfigError(self.path, None, f"a readable log ({exc})") from None
-
-    def rewrite(self, rows: Sequence[dict[str, Any]]) -> None:
-        """Replace the file atomically with the header and ``rows``."""
-        buf = io.StringIO()
-        writer = csv.DictWriter(buf, fieldnames=self.fields, lineterminator="\n")
-        writer.writeheader()
-        writer.writerows(rows)
-        data = buf.getvalue().encode()
-        write_atomically(self.path, lambda f: f.write(data))
-
-    def append(self, row: dict[str, Any]) -> None:
-        """One row, appended whole and fsynced (the header first when the file is new)."""
-        if not self.path.is_file():
-            self.rewrite([])
-        buf = io.StringIO()
-        csv.DictWriter(buf, fieldnames=self.fields, lineterminator="\n").writerow(row)
-        append_durably(self.path, buf.getvalue().encode())

@@ -1,9 +1,9 @@
 """Rollout workers as Ray actors, for more cores than one machine has (``--backend ray [--ray-address ADDR]``).
 
 Validations of such a run (:func:`ray_validator`) are Ray tasks of one CPU each, every one playing a slice of
-the validation's seeds with :func:`~redcrl_jsbsim.runner.validators.play_job`.
+the validation's seeds with :func:`~redcrl_jsbsim.episodes.validators.play_job`.
 
-The actors are the same :class:`~redcrl_jsbsim.runner.workers.RolloutWorker` the local processes run: each
+The actors are the same :class:`~redcrl_jsbsim.episodes.workers.RolloutWorker` the local processes run: each
 call plays one whole episode and returns it. Without an address a local Ray is started on demand with this
 machine's cores (and shut down at the end); with one, the driver joins that cluster, whose nodes need this
 package installed. Ray is an optional extra: ``pip install -e '.[ray]'``.
@@ -22,9 +22,9 @@ from typing import Any
 
 from redcrl_jsbsim.agent.config import AgentConfig
 from redcrl_jsbsim.errors import ConfigError
-from redcrl_jsbsim.runner.rollout import EpisodeResult
-from redcrl_jsbsim.runner.validators import InProcessValidator, ValidationJob, Validator, play_job
-from redcrl_jsbsim.runner.workers import EpisodeData, RolloutWorker, WorkerSpec, WorkerState, count_failed_start
+from redcrl_jsbsim.episodes.rollout import EpisodeResult
+from redcrl_jsbsim.episodes.validators import InProcessValidator, ValidationJob, Validator, play_job
+from redcrl_jsbsim.episodes.workers import EpisodeData, RolloutWorker, WorkerSpec, WorkerState, count_failed_start
 
 ADDRESS = re.compile(r"^(auto|(ray://)?[A-Za-z0-9_.\-]+:\d{1,5})$")
 PACKAGE_PARENT = str(Path(__file__).resolve().parents[2])
@@ -109,7 +109,7 @@ class _Actor:
 
 
 class RayPool:
-    """N Ray actors, one CPU each; same contract as runner.process_pool.ProcessPool.
+    """N Ray actors, one CPU each; same contract as episodes.process_pool.ProcessPool.
 
     Each actor has ``DEPTH`` calls in flight, so it starts its next episode the moment one ends instead of
     waiting for the driver to collect the result and call again (the local processes likewise play on while

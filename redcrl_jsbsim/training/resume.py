@@ -18,8 +18,8 @@ from typing import Any
 
 from redcrl_jsbsim.agent.config import RENAMED, AgentConfig
 from redcrl_jsbsim.errors import ConfigError
-from redcrl_jsbsim.runner.run_dir import CSV_FIELDS, RunDir
-from redcrl_jsbsim.runner.seeding import LEGACY_SCHEME, SCHEMES
+from redcrl_jsbsim.training.run_dir import CSV_FIELDS, RunDir
+from redcrl_jsbsim.episodes.seeding import LEGACY_SCHEME, SCHEMES
 from redcrl_jsbsim.validate import check_seed
 
 _SHA256 = re.compile(r"[0-9a-f]{64}")

@@ -16,8 +16,8 @@ from multiprocessing.connection import Connection, wait
 from typing import Any
 
 from redcrl_jsbsim.stopping import ignore_stops
-from redcrl_jsbsim.runner.piped_process import PipedProcess, build_or_leave, send_or_leave
-from redcrl_jsbsim.runner.workers import EpisodeData, RolloutWorker, WorkerSpec, WorkerState, count_failed_start
+from redcrl_jsbsim.episodes.piped_process import PipedProcess, build_or_leave, send_or_leave
+from redcrl_jsbsim.episodes.workers import EpisodeData, RolloutWorker, WorkerSpec, WorkerState, count_failed_start
 
 def _worker_main(spec: WorkerSpec, states: Connection, episodes: Connection) -> None:
     ignore_stops()  # SIGINT and SIGTERM are the parent's to handle; it ends its workers

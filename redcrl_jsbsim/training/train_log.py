@@ -35,7 +35,7 @@ class EpisodeSummary(NamedTuple):
 
 
 def episode_scalars(trainer: Any, s: EpisodeSummary, ups: float) -> dict[str, float]:
-    """The episode's TensorBoard scalars (``trainer``: a runner.training.Trainer), logged at its env-step count."""
+    """The episode's TensorBoard scalars (``trainer``: a training.training.Trainer), logged at its env-step count."""
     cur = trainer.curriculum
     scalars = {
         "train/episode_return": s.ret, "train/episode_steps": s.steps, "train/success_stage": float(s.success_stage),

@@ -3,11 +3,11 @@
 Per-step messages between processes cost more than the physics (Gymnasium's AsyncVectorEnv with 2 workers ran
 at 0.64 x one env), so a worker plays a whole episode with the last weights it was sent and hands over the
 episode's arrays (:class:`EpisodeData`). The same :class:`RolloutWorker` runs in a local process
-(:mod:`~redcrl_jsbsim.runner.process_pool`) or as a Ray actor (:mod:`~redcrl_jsbsim.runner.ray_pool`).
+(:mod:`~redcrl_jsbsim.episodes.process_pool`) or as a Ray actor (:mod:`~redcrl_jsbsim.episodes.ray_pool`).
 
 Seeds: worker start ``n`` of a run with seed ``s`` (every start, replacements included, gets the next ``n``)
 draws its noise stream and the env seed of its ``k``-th episode from ``SeedSequence(s, spawn_key=(2, n[, k]))``,
-children of the run's one seed that never meet the in-process streams (:mod:`~redcrl_jsbsim.runner.seeding`).
+children of the run's one seed that never meet the in-process streams (:mod:`~redcrl_jsbsim.episodes.seeding`).
 """
 
 from __future__ import annotations
@@ -21,8 +21,8 @@ import torch
 from redcrl_jsbsim.agent.agent import Agent
 from redcrl_jsbsim.agent.config import AgentConfig, apply_overrides
 from redcrl_jsbsim.errors import WorkerFailure
-from redcrl_jsbsim.runner.rollout import EpisodeObserver, EpisodeResult, EpisodeStart, env_for, run_episode
-from redcrl_jsbsim.runner.seeding import worker_episode_seed, worker_seeds
+from redcrl_jsbsim.episodes.rollout import EpisodeObserver, EpisodeResult, EpisodeStart, env_for, run_episode
+from redcrl_jsbsim.episodes.seeding import worker_episode_seed, worker_seeds
 
 MAX_FAILED_STARTS = 3
 """Deaths in a row of one worker slot without a finished episode before a pool gives up."""

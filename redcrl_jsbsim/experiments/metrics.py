@@ -14,13 +14,12 @@ Inputs are *reported* successes: success against the scenario's own R_det
   every run; the paper compares VSR across settings (its Fig. 10), which only
   makes sense for the valley of the converged policy, so that is what this is.
   None if never converged.
-- SR and AIT of test episodes come from :func:`redcrl_jsbsim.runner.evaluation.summarize`; its 95 % interval
-  from :func:`wilson_interval`.
+- SR and AIT of test episodes come from :func:`redcrl_jsbsim.episodes.evaluation.summarize`; its 95 % interval
+  from :func:`redcrl_jsbsim.episodes.evaluation.wilson_interval`.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from typing import NamedTuple
 
@@ -102,17 +101,3 @@ def aggregate(values: Sequence[float | None]) -> Aggregate:
     if present.size == 0:
         return Aggregate(None, None, 0, len(values))
     return Aggregate(float(present.mean()), float(present.std()), int(present.size), len(values))
-
-
-Z95 = 1.959963984540054
-"""The normal quantile of a two-sided 95 % interval."""
-
-
-def wilson_interval(successes: int, n: int, z: float = Z95) -> tuple[float, float]:
-    """The Wilson score interval of a success rate ``successes / n`` (95 % by default; NaN for n = 0)."""
-    if n == 0:
-        return math.nan, math.nan
-    p, z2 = successes / n, z * z
-    centre = (p + z2 / (2 * n)) / (1 + z2 / n)
-    half = z / (1 + z2 / n) * math.sqrt(p * (1 - p) / n + z2 / (4 * n * n))
-    return max(0.0, centre - half), min(1.0, centre + half)

@@ -1,4 +1,4 @@
-"""One run of a sweep as a ``train.py`` child process (on this machine, or on a Ray node: runner.sweep_ray).
+"""One run of a sweep as a ``train.py`` child process (on this machine, or on a Ray node: experiments.sweep_ray).
 
 The child gets its own session, so a Ctrl-C at the terminal reaches only its parent, which passes exactly one
 signal on (a second one makes train.py abort without its checkpoint). It starts with SIGINT and SIGTERM at their

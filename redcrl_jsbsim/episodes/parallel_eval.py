@@ -2,7 +2,7 @@
 
 Episode ``i`` is reset with seed ``seed + i`` whichever process plays it, and each process builds its own env
 and policy from the two picklable factories, so a deterministic policy (scripted guidance, a trained agent
-acting without noise) gives every episode exactly as :func:`~redcrl_jsbsim.runner.evaluation.iter_episodes`
+acting without noise) gives every episode exactly as :func:`~redcrl_jsbsim.episodes.evaluation.iter_episodes`
 does. Each worker plays one episode at a time; results come back in episode order. Observers that only depend
 on the episode (a recorder naming its files by episode and seed) see the same episodes as in one process.
 
@@ -30,8 +30,8 @@ from tqdm import tqdm
 
 from redcrl_jsbsim.errors import WorkerFailure
 from redcrl_jsbsim.stopping import ignore_stops
-from redcrl_jsbsim.runner.piped_process import PipedProcess, build_or_leave, send_or_leave
-from redcrl_jsbsim.runner.rollout import EpisodeObserver, EpisodeResult, EpisodeStart, Policy, run_episode
+from redcrl_jsbsim.episodes.piped_process import PipedProcess, build_or_leave, send_or_leave
+from redcrl_jsbsim.episodes.rollout import EpisodeObserver, EpisodeResult, EpisodeStart, Policy, run_episode
 
 MAX_DEATHS = 3
 """Worker deaths while playing one episode before the evaluation gives up."""
