@@ -12,7 +12,7 @@ import pytest
 import yaml
 from gymnasium.error import ClosedEnvironmentError
 
-from redcrl_jsbsim import replay
+from redcrl_jsbsim import playback
 from redcrl_jsbsim.env import LRGDEEnv
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.export.recording import load_recording, save_recording
@@ -183,7 +183,7 @@ def test_replay_checks_every_output_before_writing_one(recording_file: Path, tmp
     blocker.write_text("x")
     argv = [str(recording_file), *(f.format(tmp=tmp_path, file=blocker) for f in flags)]
     before = tree_digest(tmp_path)
-    code, err = run_cli(replay.main, argv, capsys)
+    code, err = run_cli(playback.main, argv, capsys)
     assert code == 2 and one_error_line(err).startswith("error: ")
     assert tree_digest(tmp_path) == before
 
@@ -211,14 +211,14 @@ def test_tampered_recordings_are_one_error(recording_file: Path, capsys: pytest.
     with pytest.raises(ConfigError) as err:
         load_recording(recording_file)
     assert err.value.field == field
-    code, text = run_cli(replay.main, [str(recording_file)], capsys)
+    code, text = run_cli(playback.main, [str(recording_file)], capsys)
     assert code == 2 and one_error_line(text).startswith(f"error: {recording_file}: {field}: ")
 
 
 def test_a_bad_embedded_scenario_under_verify_is_one_error(recording_file: Path,
                                                            capsys: pytest.CaptureFixture[str]) -> None:
     tamper(recording_file, lambda h: h["scenario"].update(resolved={"name": "x", "timing": {"physics_hz": "fast"}}))
-    code, err = run_cli(replay.main, [str(recording_file), "--verify"], capsys)
+    code, err = run_cli(playback.main, [str(recording_file), "--verify"], capsys)
     assert code == 2 and one_error_line(err).startswith(f"error: {recording_file}: header.scenario.resolved")
 
 

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from gcs_support import LOOPBACK, Fly, Gcs, m
-from redcrl_jsbsim import replay
+from redcrl_jsbsim import playback
 from redcrl_jsbsim.env.make import env_for
 from redcrl_jsbsim.export.mavlink_link import MavlinkLink, deg_e7
 from redcrl_jsbsim.export.mavlink_security import LinkSecurity
@@ -87,7 +87,7 @@ def test_reposition_and_fence_upload_retask_the_shipped_policy_and_the_recording
     assert (rec["target_east_m"][-1], rec["target_north_m"][-1]) == pytest.approx(new_target, abs=0.02)
     assert rec["distance_to_target_m"][-1] <= rec.header.r_det_m
     assert rec.n_threats == 3 and rec["threat_cutoff_m"][2] == 500.0
-    assert replay.main([str(path), "--verify"]) == 0
+    assert playback.main([str(path), "--verify"]) == 0
 
 
 def serve_while(link: MavlinkLink, operate) -> None:

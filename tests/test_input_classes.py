@@ -17,7 +17,7 @@ import yaml
 
 from agent_support import SMALL, TINY, edit_checkpoint, load_script, run_cli, set_flags, tiny_copy
 from export_support import synthetic_recording
-from redcrl_jsbsim import replay
+from redcrl_jsbsim import playback
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.export.recording import save_recording
 from redcrl_jsbsim.flight import load_aircraft
@@ -140,7 +140,7 @@ def test_non_finite_or_impossible_recording_values_are_one_line(tmp_path: Path, 
                                                                  table: str, index: tuple, value: float,
                                                                  flags: list[str]) -> None:
     path = tampered(tmp_path, table, index, value)
-    code, err = run_cli(replay.main, [str(path), *flags], capsys)
+    code, err = run_cli(playback.main, [str(path), *flags], capsys)
     assert code == 2 and one_error_line(err).startswith(f"error: {path}: "), err
     assert table in one_error_line(err)
 
@@ -148,5 +148,5 @@ def test_non_finite_or_impossible_recording_values_are_one_line(tmp_path: Path, 
 def test_a_recordings_embedded_scenario_is_checked_on_every_load(tmp_path: Path,
                                                                 capsys: pytest.CaptureFixture[str]) -> None:
     path = tampered(tmp_path, header=lambda h: h["scenario"]["resolved"]["threats"].update(count=-3))
-    code, err = run_cli(replay.main, [str(path)], capsys)  # only describing it, no --verify
+    code, err = run_cli(playback.main, [str(path)], capsys)  # only describing it, no --verify
     assert code == 2 and one_error_line(err).startswith(f"error: {path}: header.scenario.resolved: threats.count")

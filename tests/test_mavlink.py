@@ -15,7 +15,7 @@ from pymavlink import mavutil  # noqa: E402  (after the link module: MAVLink 2 f
 
 from agent_support import load_script
 from export_support import SHORT_SCENARIO, record_episodes
-from redcrl_jsbsim import replay
+from redcrl_jsbsim import playback
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.export.mavlink_transport import Endpoint, parse_endpoint
 from redcrl_jsbsim.export.recording import load_recording
@@ -118,7 +118,7 @@ def test_replay_reaches_a_ground_station_exactly(recording, tmp_path):
     gcs, port = ground_station()
     result: list[int] = []
     speed = 8.0
-    player = threading.Thread(target=lambda: result.append(replay.main(
+    player = threading.Thread(target=lambda: result.append(playback.main(
         [str(path), "--mavlink", f"udpout:{LOOPBACK}:{port}", "--speed", str(speed), "--no-progress"])))
     player.start()
     try:

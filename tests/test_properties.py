@@ -19,7 +19,7 @@ import yaml
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
-from redcrl_jsbsim import replay
+from redcrl_jsbsim import playback
 from redcrl_jsbsim.env import LRGDEEnv
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.export.recording import save_recording
@@ -265,7 +265,7 @@ def test_generated_replay_arguments_run_or_fail_cleanly(capsys: pytest.CaptureFi
         episode = save_recording(synthetic_recording(15), Path(tmp) / "ep.npz")
         argv = [a.replace("{tmp}", tmp) for a in argv]
         before = tree_digest(Path(tmp))
-        code, err = run_cli(replay.main, [str(episode), *argv], capsys)
+        code, err = run_cli(playback.main, [str(episode), *argv], capsys)
         check_outcome(code, err, before, tree_digest(Path(tmp)))
         assert code == 0 or argv, err
 

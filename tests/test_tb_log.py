@@ -32,7 +32,7 @@ def test_one_point_per_episode_after_resumes(tmp_path: Path, capsys: pytest.Capt
     assert train.main(["--resume", str(run), "--episodes", "3", "--no-progress"]) == 0
     assert [v for _, v in logged(run)] == [1, 2, 3]
     shutil.copy(tmp_path / "after_1.pt", ckpt)  # as after a SIGKILL whose last checkpoint was episode 1's
-    assert train.main(["--resume", str(run), "--episodes", "4", "--no-progress"]) == 0  # replays 2 and 3
+    assert train.main(["--resume", str(run), "--episodes", "4", "--no-progress"]) == 0  # re-runs 2 and 3
     assert train.main(["--resume", str(run), "--episodes", "5", "--no-progress"]) == 0
     points = logged(run)
     assert [v for _, v in points] == [1, 2, 3, 4, 5]

@@ -166,14 +166,14 @@ def test_evaluate_exits_2_with_one_line_on_bad_weather_and_sensor_values(tmp_pat
 
 
 def test_sweep_over_a_scenario_key_flies_the_same_seeds_per_value(tmp_path: Path) -> None:
-    from redcrl_jsbsim.experiments.axis import parse_sweep, scenario_sweep, sweep_table
+    from redcrl_jsbsim.experiments.axis import parse_axis, scenario_axis, axis_table
 
-    key, values = parse_sweep("atmosphere.turbulence.severity=light,severe")
+    key, values = parse_axis("atmosphere.turbulence.severity=light,severe")
     assert (key, values) == ("atmosphere.turbulence.severity", ["light", "severe"])
-    assert parse_sweep("atmosphere.wind.speed_mps=0,12.5")[1] == [0, 12.5]
+    assert parse_axis("atmosphere.wind.speed_mps=0,12.5")[1] == [0, 12.5]
     for bad in ("atmosphere.wind.speed_mps", "=1,2", "a..b=1", "atmosphere.wind.speed_mps=1,,2"):
         with pytest.raises(ConfigError, match="--sweep"):
-            parse_sweep(bad)
+            parse_axis(bad)
     scenario = Path(__file__).parent / "data" / "tiny_quick.yaml"
     env = LRGDEEnv(scenario)
     policy = ScriptedGuidance.for_env(env)
@@ -183,13 +183,13 @@ def test_sweep_over_a_scenario_key_flies_the_same_seeds_per_value(tmp_path: Path
         labels.append(label)
         return iter_episodes(env, policy, 2, 0, options, progress=False)
 
-    summaries = scenario_sweep(play, scenario, "atmosphere.wind.speed_mps", [0, 40])
+    summaries = scenario_axis(play, scenario, "atmosphere.wind.speed_mps", [0, 40])
     assert list(summaries) == [0, 40] and all(s.episodes == 2 for s in summaries.values())
     assert labels == ["atmosphere.wind.speed_mps=0", "atmosphere.wind.speed_mps=40"]
     assert env.flight.atmosphere.wind_mps == pytest.approx(40.0)  # the last point flew in its wind
-    assert sweep_table(summaries, key).startswith(f"| {key} | 0 | 40 |")
+    assert axis_table(summaries, key).startswith(f"| {key} | 0 | 40 |")
     with pytest.raises(ConfigError, match="atmosphere.wind.speed_mps"):
-        scenario_sweep(play, scenario, "atmosphere.wind.speed_mps", [5, -1])
+        scenario_axis(play, scenario, "atmosphere.wind.speed_mps", [5, -1])
     assert len(labels) == 2  # a bad value fails before any point flies
     env.close()
 

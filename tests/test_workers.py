@@ -126,7 +126,7 @@ def test_parallel_evaluation_equals_serial_episode_by_episode(tmp_path: Path,
         args = evaluate_py.build_parser().parse_args(["--scenario", str(TINY), "--episodes", "5", "--seed", "9",
                                                       "--no-progress", "--n-threats", "2", *policy])
         args.policy = args.policy or "checkpoint"
-        env = evaluate_py.make_env(args)
+        env = evaluate_py.env_from_args(args)
         try:
             agent = evaluate_py.make_policy(args, env)
             serial = list(evaluate_py.episodes(args, env, agent)({"n_threats": 2}, "serial"))

@@ -2,5 +2,5 @@
 
 Each module has ``build_parser()`` and ``main(argv) -> exit status``; the top-level
 ``train.py`` / ``evaluate.py`` of a checkout and the console scripts of an
-installed package both call ``main``. ``redcrl-replay`` is :mod:`redcrl_jsbsim.replay`.
+installed package both call ``main``. ``redcrl-replay`` is :mod:`redcrl_jsbsim.playback`.
 """

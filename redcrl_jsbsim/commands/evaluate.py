@@ -34,12 +34,12 @@ from redcrl_jsbsim.guidance import RandomPolicy, ScriptedGuidance
 from redcrl_jsbsim.paths import RUNS_DIR
 from redcrl_jsbsim.policy import acting_file
 from redcrl_jsbsim.episodes import EpisodeObserver, EpisodeResult, Policy, format_summary, iter_episodes, summarize
-from redcrl_jsbsim.experiments.comparison import write_comparison
 from redcrl_jsbsim.episodes.evaluation import with_progress, write_evaluation
 from redcrl_jsbsim.episodes.parallel_eval import iter_parallel_episodes
 from redcrl_jsbsim.episodes.rollout import env_for
-from redcrl_jsbsim.experiments.plots import plot_sweep
-from redcrl_jsbsim.experiments.axis import parse_range, parse_sweep, scenario_sweep, sweep_json, sweep_table, threat_sweep
+from redcrl_jsbsim.experiments.axis import axis_json, axis_table, parse_axis, parse_range, scenario_axis, threat_axis
+from redcrl_jsbsim.experiments.comparison import write_comparison
+from redcrl_jsbsim.experiments.plots import plot_axis
 from redcrl_jsbsim.scenario.schema import MAX_THREATS
 from redcrl_jsbsim.validate import MAX_SEED, check_output_dir
 
@@ -76,7 +76,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--n-threats", type=non_negative_int, default=None, help="override the scenario's number of threats")
     parser.add_argument("--r-det-m", type=positive_float, default=None, help="override the detection range R_det (m)")
     parser.add_argument("--record", metavar="DIR", default=None,
-                        help="save every episode to DIR/episode_<i>_seed_<s>.npz (replay: python -m redcrl_jsbsim.replay); "
+                        help="save every episode to DIR/episode_<i>_seed_<s>.npz (play back: python -m redcrl_jsbsim.playback); "
                              "with --workers each process records the episodes it plays, the same files")
     parser.add_argument("--mavlink", metavar="ENDPOINT", default=None,
                         help="stream live to a ground station, e.g. udpout:127.0.0.1:14550 (QGroundControl)")
@@ -89,7 +89,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 
-def make_env(args: argparse.Namespace) -> gym.Env:
+def env_from_args(args: argparse.Namespace) -> gym.Env:
+    """The env of ``--scenario`` and ``--aircraft``, built now (:func:`~redcrl_jsbsim.env.make.make_env` is the thunk)."""
     return env_for(args.scenario, aircraft=args.aircraft)
 
 
@@ -180,7 +181,7 @@ def episodes(args: argparse.Namespace, env: gym.Env, policy: Policy, observers: 
     if not args.workers:
         return lambda options, desc: iter_episodes(env, policy, args.episodes, args.seed, options, observers,
                                                    progress, desc)
-    make = functools.partial(make_env, args), functools.partial(make_policy, args)
+    make = functools.partial(env_from_args, args), functools.partial(make_policy, args)
     record = None if args.record is None else functools.partial(recorders, args.record)
     return lambda options, desc: with_progress(
         iter_parallel_episodes(*make, args.episodes, args.seed, options, args.workers, make_observers=record),
@@ -195,27 +196,27 @@ def check_workers(args: argparse.Namespace) -> None:
                                              "spreading them would change them)")
 
 
-def sweep(args: argparse.Namespace, env: gym.Env, policy: Policy) -> int:
+def evaluate_axis(args: argparse.Namespace, env: gym.Env, policy: Policy) -> int:
     """--threat-sweep (paper Table 4) or --sweep KEY=...: SR per point, printed; with --out also written."""
     play = episodes(args, env, policy)
     if args.threat_sweep is not None:
         options = {k: v for k, v in reset_options(args).items() if k != "n_threats"}
-        summaries = threat_sweep(play, parse_range(args.threat_sweep), options)
+        summaries = threat_axis(play, parse_range(args.threat_sweep), options)
         axis, stem = "threats", "threat_sweep"
     else:
-        axis, values = parse_sweep(args.sweep)
-        summaries = scenario_sweep(play, args.scenario, axis, values, reset_options(args))
+        axis, values = parse_axis(args.sweep)
+        summaries = scenario_axis(play, args.scenario, axis, values, reset_options(args))
         stem = f"sweep_{axis.replace('.', '_')}"
-    table = sweep_table(summaries, axis)
+    table = axis_table(summaries, axis)
     print(table)
     if args.out:
         out = Path(args.out)
         try:
             written = [write_atomically(out / f"{stem}.md", lambda f: f.write(table.encode()))]
             if args.sweep is not None:
-                text = sweep_json(summaries, axis)
+                text = axis_json(summaries, axis)
                 written.append(write_atomically(out / f"{stem}.json", lambda f: f.write(text.encode())))
-                written.append(plot_sweep({describe_policy(args): summaries}, axis, out / f"{stem}.png"))
+                written.append(plot_axis({describe_policy(args): summaries}, axis, out / f"{stem}.png"))
         except OSError as exc:
             raise ConfigError(args.out, "--out", f"a writable directory ({exc.strerror or exc})") from None
         print("wrote " + ", ".join(str(p) for p in written))
@@ -233,7 +234,7 @@ def check_arguments(args: argparse.Namespace) -> None:
     if args.threat_sweep is not None:
         parse_range(args.threat_sweep)
     if args.sweep is not None:
-        parse_sweep(args.sweep)
+        parse_axis(args.sweep)
     if args.n_threats is not None and args.n_threats > MAX_THREATS:
         raise ConfigError(None, "--n-threats", f"an integer 0..{MAX_THREATS}, got {args.n_threats}")
     if args.seed + args.episodes - 1 > MAX_SEED:
@@ -263,10 +264,10 @@ def main(argv: list[str] | None = None) -> int:
         check_workers(args)
         if args.policy == "checkpoint" and args.checkpoint is not None:
             args.checkpoint = str(acting_file(args.checkpoint))  # a run directory: its best policy, said so
-        env = make_env(args)
+        env = env_from_args(args)
         policy = make_policy(args, env)
         if swept:
-            return sweep(args, env, policy)
+            return evaluate_axis(args, env, policy)
         observers = make_observers(args, env)
         print(describe(args, env), flush=True)
         for result in episodes(args, env, policy, observers)(reset_options(args), "evaluate"):

@@ -26,8 +26,8 @@ RECORDINGS_DIR = "episodes"
 
 def add_rollout_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--record-every", type=positive_int, metavar="K",
-                        help=f"save every K-th training episode to RUN_DIR/{RECORDINGS_DIR}/ (Tacview replay of "
-                             "training: python -m redcrl_jsbsim.replay FILE --acmi OUT); with workers every K-th "
+                        help=f"save every K-th training episode to RUN_DIR/{RECORDINGS_DIR}/ (Tacview playback of "
+                             "training: python -m redcrl_jsbsim.playback FILE --acmi OUT); with workers every K-th "
                              f"of each worker, in RUN_DIR/{RECORDINGS_DIR}/worker<N>/")
     parser.add_argument("--mavlink", metavar="ENDPOINT",
                         help="stream training live to a ground station, e.g. udpout:127.0.0.1:14550")

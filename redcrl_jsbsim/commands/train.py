@@ -240,7 +240,7 @@ def _resumed_run(args: argparse.Namespace, held: contextlib.ExitStack) -> tuple[
     try:
         if args.episodes or config != stored:
             run_dir.write_config({**config, "episodes": episodes})
-        run_dir.rewrite_csv(rows[: trainer.episode])  # rows after the checkpoint are replayed
+        run_dir.rewrite_csv(rows[: trainer.episode])  # rows after the checkpoint are re-run
         trim_events(run_dir.tb_dir, trainer.env_steps)  # and so are their TensorBoard points
     except BaseException:
         trainer.close()

@@ -1,7 +1,7 @@
 """Test a policy along one axis: the number of threats (paper Table 4) or any one scenario key.
 
-Every point of a sweep flies the same seeded episodes; only the swept value
-changes. ``--threat-sweep 5..10`` sweeps the ``n_threats`` reset option;
+Every point of the axis flies the same seeded episodes; only the axis value
+changes. ``--threat-sweep 5..10`` steps the ``n_threats`` reset option;
 ``--sweep atmosphere.wind.speed_mps=0,10,20`` loads the scenario once per value
 with that key overridden (validated like the file itself, so a bad value is the
 usual ConfigError naming the file and the field) and resets with it.
@@ -38,7 +38,7 @@ def parse_range(text: str) -> list[int]:
     return counts
 
 
-def parse_sweep(text: str) -> tuple[str, list[Any]]:
+def parse_axis(text: str) -> tuple[str, list[Any]]:
     """``KEY=v1,v2,...`` -> (dotted scenario key, the values read as YAML scalars: numbers or names)."""
     key, sep, values = text.partition("=")
     items = [v.strip() for v in values.split(",")] if sep else []
@@ -51,28 +51,28 @@ Play = Callable[[dict[str, Any], str], Iterable[EpisodeResult]]
 """(reset options, progress label) -> the evaluation's episodes (serial or on worker processes)."""
 
 
-def sweep(play: Play, points: Mapping[Any, tuple[dict[str, Any], str]], options: dict[str, Any] | None = None
+def play_points(play: Play, points: Mapping[Any, tuple[dict[str, Any], str]], options: dict[str, Any] | None = None
           ) -> dict[Any, EvaluationSummary]:
     """The same seeded episodes at every point; ``points`` maps a value to (its reset options, its label)."""
     return {value: summarize(list(play({**(options or {}), **point}, label)))
             for value, (point, label) in points.items()}
 
 
-def threat_sweep(play: Play, counts: Sequence[int], options: dict[str, Any] | None = None
+def threat_axis(play: Play, counts: Sequence[int], options: dict[str, Any] | None = None
                  ) -> dict[int, EvaluationSummary]:
     """One point per number of threats (only ``n_threats`` changes between rows)."""
-    return sweep(play, {n: ({"n_threats": n}, f"{n} threats") for n in counts}, options)
+    return play_points(play, {n: ({"n_threats": n}, f"{n} threats") for n in counts}, options)
 
 
-def scenario_sweep(play: Play, scenario: str | Path, key: str, values: Sequence[Any],
+def scenario_axis(play: Play, scenario: str | Path, key: str, values: Sequence[Any],
                    options: dict[str, Any] | None = None) -> dict[Any, EvaluationSummary]:
     """One point per value of the scenario ``key``; every variant is loaded (and checked) before any flight."""
     variants = {value: ({"scenario": load_scenario(scenario, overrides={key: value})}, f"{key}={value}")
                 for value in values}
-    return sweep(play, variants, options)
+    return play_points(play, variants, options)
 
 
-def sweep_table(summaries: Mapping[Any, EvaluationSummary], axis: str = "threats") -> str:
+def axis_table(summaries: Mapping[Any, EvaluationSummary], axis: str = "threats") -> str:
     """Markdown shaped like paper Table 4: one column per point, rows SR, the failure reasons and episodes."""
     labels = list(summaries)
     header = f"| {axis} | " + " | ".join(str(v) for v in labels) + " |"
@@ -84,8 +84,8 @@ def sweep_table(summaries: Mapping[Any, EvaluationSummary], axis: str = "threats
     return "\n".join((header, rule, sr, reasons, eps)) + "\n"
 
 
-def sweep_json(summaries: Mapping[Any, EvaluationSummary], axis: str) -> str:
-    """The sweep as JSON (axis, then one row per point: value, SR, successes, episodes, failure reasons)."""
+def axis_json(summaries: Mapping[Any, EvaluationSummary], axis: str) -> str:
+    """The axis as JSON (its name, then one row per point: value, SR, successes, episodes, failure reasons)."""
     rows = [{"value": v, "success_rate": s.success_rate, "successes": s.successes, "episodes": s.episodes,
              "reasons": s.reasons, "mean_time_to_success_s": None if math.isnan(s.mean_time_to_success_s)
              else s.mean_time_to_success_s} for v, s in summaries.items()]

@@ -1,4 +1,4 @@
-"""DSR against training episode for several runs (the paper's Fig. 11), and SR along a sweep.
+"""DSR against training episode for several runs (the paper's Fig. 11), and SR along one evaluation axis.
 
 Drawn with matplotlib's object API on an Agg canvas (headless, leaves pyplot's
 global state alone) and written atomically.
@@ -63,8 +63,8 @@ def plot_dsr_curves(runs: DSRRuns, path: str | Path, csr: float = CSR, title: st
     return _write_png(fig, path)
 
 
-def plot_sweep(series: Mapping[str, Mapping[Any, Any]], axis: str, path: str | Path) -> Path:
-    """SR against the swept value, one line per label; ``series`` maps label -> {value: EvaluationSummary}.
+def plot_axis(series: Mapping[str, Mapping[Any, Any]], axis: str, path: str | Path) -> Path:
+    """SR against the axis value, one line per label; ``series`` maps label -> {value: EvaluationSummary}.
 
     Numeric values are placed on a numeric axis, anything else (names) at equal spacing."""
     fig = Figure(figsize=(6.4, 4.0), dpi=120, layout="constrained")

@@ -1,4 +1,4 @@
-"""Episode recording, replay and export: Tacview ACMI / CSV, MAVLink to ground stations, trajectory plots.
+"""Episode recording, playback and export: Tacview ACMI / CSV, MAVLink to ground stations, trajectory plots.
 
 - :mod:`~redcrl_jsbsim.export.recording`: the episode file format (``load_recording``, ``save_recording``).
 - :mod:`~redcrl_jsbsim.export.capture`: env snapshots -> recording tables.
@@ -11,7 +11,7 @@
 - :mod:`~redcrl_jsbsim.export.plot_trajectory`: the paper's Fig. 12 style top-down plot.
 - :mod:`~redcrl_jsbsim.export.verify`: re-simulation of a recording through the real env.
 
-The CLI is ``python -m redcrl_jsbsim.replay``. Submodules import their heavy
+The CLI is ``python -m redcrl_jsbsim.playback``. Submodules import their heavy
 dependencies (pymavlink, matplotlib, the env) only when used.
 """
 

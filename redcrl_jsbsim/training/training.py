@@ -23,7 +23,7 @@ Ctrl-C or SIGTERM (:mod:`redcrl_jsbsim.stopping`): the first one lets the curren
 have (at most the scenario's time limit; a few seconds of CPU), logs it and writes a
 checkpoint, so ``--resume`` continues exactly where an uninterrupted run would
 be. A second signal aborts at once; the last checkpoint (written after the first
-episode and every ``checkpoint_every`` episodes) stays, and a resume replays the
+episode and every ``checkpoint_every`` episodes) stays, and a resume re-runs the
 episodes after it, bit for bit as after a SIGKILL.
 """
 

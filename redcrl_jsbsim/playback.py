@@ -1,9 +1,9 @@
-"""Replay a recorded episode: Tacview ACMI / CSV, a trajectory plot, MAVLink to a ground station, re-simulation.
+"""Play back a recorded episode: Tacview ACMI / CSV, a trajectory plot, MAVLink to a ground station, re-simulation.
 
-    python -m redcrl_jsbsim.replay runs/eval/episode_00000_seed_0.npz --acmi out/ep0.zip.acmi --plot out/ep0.png
-    python -m redcrl_jsbsim.replay EPISODE --mavlink udpout:127.0.0.1:14550 --speed 4
-    python -m redcrl_jsbsim.replay EPISODE --verify
-    python -m redcrl_jsbsim.replay EPISODE --tacview-live 42674 --speed 2   # to Tacview's real-time telemetry
+    python -m redcrl_jsbsim.playback runs/eval/episode_00000_seed_0.npz --acmi out/ep0.zip.acmi --plot out/ep0.png
+    python -m redcrl_jsbsim.playback EPISODE --mavlink udpout:127.0.0.1:14550 --speed 4
+    python -m redcrl_jsbsim.playback EPISODE --verify
+    python -m redcrl_jsbsim.playback EPISODE --tacview-live 42674 --speed 2   # to Tacview's real-time telemetry
     redcrl-replay EPISODE --verify          # the same, installed as a console command
 
 Episodes come from ``python evaluate.py ... --record DIR``. Without an action
@@ -28,7 +28,7 @@ from redcrl_jsbsim.validate import check_output_dir, check_output_file
 
 
 def build_parser(prog: str | None = None) -> argparse.ArgumentParser:
-    """The replay arguments; ``prog`` defaults to the program's name (``redcrl-replay`` once installed)."""
+    """The playback arguments; ``prog`` defaults to the program's name (``redcrl-replay`` once installed)."""
     parser = argparse.ArgumentParser(prog=prog, description=__doc__.split("\n\n")[0])
     parser.add_argument("episode", help="episode file (.npz) written by evaluate.py --record")
     parser.add_argument("--acmi", metavar="OUT",
@@ -148,4 +148,4 @@ cli = process_entry(main)
 """The ``redcrl-replay`` entry."""
 
 if __name__ == "__main__":
-    process_entry(lambda: main(prog="python -m redcrl_jsbsim.replay"))()
+    process_entry(lambda: main(prog="python -m redcrl_jsbsim.playback"))()
