@@ -21,7 +21,7 @@ from redcrl_jsbsim.agent.presets import make_config
 from redcrl_jsbsim.commands import sweep
 from redcrl_jsbsim.errors import WorkerFailure
 from redcrl_jsbsim.paths import PROJECT_ROOT
-from redcrl_jsbsim.episodes import sweep_ray
+from redcrl_jsbsim.experiments import sweep_ray
 from redcrl_jsbsim.training.run_dir import RunDir
 from redcrl_jsbsim.training.training import Trainer, train
 from redcrl_jsbsim.training.worker_feed import WorkerFeed
