@@ -63,6 +63,9 @@ def test_the_wheel_carries_every_data_file(installed: tuple[Path, Path, dict[str
                for folder in DATA for p in (PROJECT_ROOT / folder).rglob("*") if p.is_file() and "__pycache__" not in p.parts}
     assert "redcrl_jsbsim/data/aircraft/models/c172x/c172x.xml" in shipped and "redcrl_jsbsim/data/configs/paper.yaml" in shipped
     assert shipped <= names, sorted(shipped - names)
+    modules = {p.relative_to(PROJECT_ROOT).as_posix() for p in (PROJECT_ROOT / "redcrl_jsbsim").rglob("*.py")
+               if "__pycache__" not in p.parts}
+    assert "redcrl_jsbsim/episodes/rollout.py" in modules and modules <= names, sorted(modules - names)
     assert not any(n.startswith(("aircraft/", "scenarios/", "configs/", "tests/")) for n in names)
 
 
