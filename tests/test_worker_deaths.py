@@ -95,7 +95,7 @@ def test_a_killed_evaluation_worker_is_replaced_and_its_episode_played_again(tmp
 
 def test_an_episode_that_keeps_killing_its_worker_ends_evaluate_with_one_line_and_status_1(
         monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:
-    monkeypatch.setattr(evaluate_py, "make_env", _always_killed_at_seed_1)
+    monkeypatch.setattr(evaluate_py, "env_from_args", _always_killed_at_seed_1)
     code = evaluate_py.main(["--scenario", str(TINY), "--episodes", "4", "--seed", "0", "--workers", "2",
                              "--policy", "scripted", "--no-progress"])
     err = capsys.readouterr().err
