@@ -1,7 +1,8 @@
 """The in-process learner: the trainer's observer in its own episodes (:meth:`Trainer.run_episode`).
 
 It stores every step once, with the final distance of a success (for ADT stage switches, see
-:mod:`redcrl_jsbsim.agent.replay.stage_switch`), and makes the updates due every ``update_every`` steps.
+:mod:`redcrl_jsbsim.agent.replay.stage_switch`), and makes the updates the schedule
+(:mod:`~redcrl_jsbsim.training.schedule`) calls for after each step.
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ class LearningRun(Protocol):
     env_steps: int
 
     def learn(self) -> None:
-        """Make the updates due now."""
+        """Make the updates due on the step just stored."""
 
 
 class InProcessLearning:
@@ -43,8 +44,7 @@ class InProcessLearning:
         t.replay.add(self._obs, action, reward, obs, terminated, truncated,
                      success_distance_m=info["distance_to_target_m"] if success else None)
         t.env_steps += 1
-        if t.env_steps % t.config.update_every == 0:
-            t.learn()
+        t.learn()
         self._obs = obs
 
     def on_episode_end(self, env: Any, info: dict[str, Any]) -> None:

@@ -2,7 +2,7 @@
 
 Per episode: the curriculum (ADT or fixed) sets R_det for the reset, the agent
 acts with exploration noise, every step is stored once, every ``update_every``
-steps the learner makes ``updates_per_step`` TD3 updates from the replay
+steps (:mod:`~redcrl_jsbsim.training.schedule`) the learner makes ``updates_per_step`` TD3 updates from the replay
 sampler and hands the |TD| back as new priorities (MFTE re-scores the whole
 buffer every ``rescore_every`` updates), and at episode end the curriculum
 records the outcome and may switch stage.
@@ -54,6 +54,7 @@ from redcrl_jsbsim.training.in_process import InProcessLearning
 from redcrl_jsbsim.episodes.rollout import EpisodeObserver, EpisodeResult, EpisodeStart, env_for, run_episode
 from redcrl_jsbsim.training.resume import check_run_fields
 from redcrl_jsbsim.training.run_dir import RunDir
+from redcrl_jsbsim.training.schedule import updates_due_on, updates_owed
 from redcrl_jsbsim.episodes.seeding import SCHEME, agent_seeds, episode_seed, replay_seeds
 from redcrl_jsbsim.training.tb_events import EventLog
 from redcrl_jsbsim.training.train_log import EpisodeSummary, episode_scalars
@@ -152,10 +153,15 @@ class Trainer:
         return self.env_steps >= self.config.learning_starts and len(self.replay) >= self.config.batch_size
 
     def learn(self) -> None:
-        """The ``updates_per_step`` updates due every ``update_every`` env steps (none before learning starts)."""
-        if self.learning_due():
-            for _ in range(self.config.updates_per_step):
+        """The updates due on the env step just stored (:func:`~redcrl_jsbsim.training.schedule.updates_due_on`)."""
+        due = updates_due_on(self.config, self.env_steps)
+        if due and self.learning_due():
+            for _ in range(due):
                 self.update()
+
+    def update_owed(self) -> bool:
+        """Whether the learner is behind the schedule for the steps booked so far (the worker feed's budget)."""
+        return self.learning_due() and self.updates < updates_owed(self.config, self.env_steps)
 
     def update(self) -> None:
         """One TD3 update from a replay sample, its |TD| back as priorities, MFTE re-scoring when due."""

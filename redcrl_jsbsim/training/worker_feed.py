@@ -2,7 +2,7 @@
 
 :class:`WorkerFeed` is an ``EpisodeFeed`` for :func:`~redcrl_jsbsim.training.training.train`. Between
 finished episodes it makes TD3 updates from the replay, as many as the in-process loop would have made for
-the steps received (one every ``update_every`` steps after ``learning_starts``), and it makes all of them
+the steps received (:func:`~redcrl_jsbsim.training.schedule.updates_owed`), and it makes all of them
 before it takes the next episode, so the replay ratio is the in-process one at episode granularity (neither
 above it nor, with a learner slower than its workers, below it); it waits for episodes only when that budget
 is spent. A worker whose episode is not taken waits on its full pipe (or, on Ray, for its next call), so
@@ -75,14 +75,6 @@ class WorkerFeed:
         self.pool.publish(WorkerState(t.updates, actor_arrays(t.agent), t.agent.noise.state_dict(),
                                       t.curriculum.r_det, t.curriculum.stage))
 
-    def update_allowed(self) -> bool:
-        """The in-process loop's budget: one update per ``update_every`` steps after ``learning_starts``."""
-        t, cfg = self.trainer, self.trainer.config
-        if not t.learning_due():
-            return False
-        due = ((t.env_steps - cfg.learning_starts) // cfg.update_every + 1) * cfg.updates_per_step
-        return t.updates < due
-
     def run_episode(self) -> EpisodeSummary | None:
         """Learn until a worker's episode is in, then book it; None once a stop is requested."""
         t = self.trainer
@@ -91,7 +83,7 @@ class WorkerFeed:
             if t.stop_requested:
                 t.wall_s += time.perf_counter() - start
                 return None
-            if self.update_allowed():  # the updates owed for the steps booked so far come first
+            if t.update_owed():  # the updates owed for the steps booked so far come first
                 t.update()
                 if t.updates - self._synced_at >= t.config.sync_every:
                     self.publish()
