@@ -85,9 +85,12 @@ def exit_status(exc: BaseException | None = None) -> int:
 class Stoppable(Protocol):
     stop_requested: bool
 
+    def request_stop(self) -> None:
+        """Set ``stop_requested``: end the work at its next clean point."""
+
 
 class Graceful:
-    """A scope where the first stop signal sets ``target.stop_requested`` and calls ``say`` with a message (the
+    """A scope where the first stop signal calls ``target.request_stop()`` and calls ``say`` with a message (the
     work ends at its next clean point); a second one raises :class:`Stopped`. The handlers before are restored."""
 
     def __init__(self, target: Stoppable, say: Callable[[str], None], finishing: str) -> None:
@@ -108,7 +111,7 @@ class Graceful:
         _received.append(signum)
         if self.target.stop_requested:
             raise Stopped(signum)
-        self.target.stop_requested = True
+        self.target.request_stop()
         self.say(f"{signal.Signals(signum).name}: {self.finishing} (a second SIGINT or SIGTERM aborts)")
 
     def __exit__(self, *exc: Any) -> None:

@@ -75,13 +75,13 @@ def attach_observers(trainer: Trainer, run_dir: RunDir, args: argparse.Namespace
     if args.record_every is not None and not args.workers:
         from redcrl_jsbsim.export.observers import EpisodeRecorder
 
-        trainer.observers.append(EpisodeRecorder(run_dir.path / RECORDINGS_DIR, every=args.record_every))
+        trainer.add_observer(EpisodeRecorder(run_dir.path / RECORDINGS_DIR, every=args.record_every))
     if args.mavlink is not None:
         from redcrl_jsbsim.export.mavlink_link import MavlinkLink
         from redcrl_jsbsim.export.mavlink_transport import parse_endpoint
         from redcrl_jsbsim.export.observers import MavlinkObserver
 
-        trainer.observers.append(MavlinkObserver(MavlinkLink(parse_endpoint(args.mavlink))))
+        trainer.add_observer(MavlinkObserver(MavlinkLink(parse_endpoint(args.mavlink))))
 
 
 def backend_session(args: argparse.Namespace) -> ContextManager[object]:

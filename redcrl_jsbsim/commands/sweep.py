@@ -36,6 +36,7 @@ from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.locking import FolderLock
 from redcrl_jsbsim.episodes import ray_pool
 from redcrl_jsbsim.experiments.comparison import write_comparison
+from redcrl_jsbsim.training.resume import Position
 from redcrl_jsbsim.training.run_dir import RunDir
 from redcrl_jsbsim.experiments.run_process import start_train
 from redcrl_jsbsim.experiments.sweep_ray import check_fits, run_on_ray
@@ -78,9 +79,9 @@ def run_status(path: Path, episodes: int, max_minutes: float | None) -> str:
     run = RunDir(path)
     if not run.checkpoint_file.is_file():
         return "new"
-    progress = load_checkpoint(path)["progress"]
-    out_of_time = max_minutes is not None and progress["wall_s"] >= 60.0 * max_minutes
-    return "finished" if progress["episode"] >= episodes or out_of_time else "interrupted"
+    spent = Position.of_checkpoint(load_checkpoint(path)).spent(episodes, None if max_minutes is None
+                                                                 else 60.0 * max_minutes)
+    return "interrupted" if spent is None else "finished"
 
 
 def train_argv(args: argparse.Namespace, algo: str, seed: int, path: Path, status: str) -> list[str]:

@@ -38,12 +38,11 @@ from redcrl_jsbsim.commands.rollout_options import (
 from redcrl_jsbsim.errors import ConfigError, WorkerFailure
 from redcrl_jsbsim.paths import CONFIGS_DIR, RUNS_DIR, named_file
 from redcrl_jsbsim.experiments.metrics import training_metrics
-from redcrl_jsbsim.training.resume import check_matches, check_run_fields, read_episode_rows, read_run_config
+from redcrl_jsbsim.training.resume import Position, check_matches, check_run_fields, read_episode_rows, read_run_config
 from redcrl_jsbsim.training.run_dir import RunDir, check_new_run_dir, default_run_dir
 from redcrl_jsbsim.training.tb_events import trim_events
 from redcrl_jsbsim.training.training import Trainer, train
 from redcrl_jsbsim.training.validation import BEST_POLICY_FILE
-from redcrl_jsbsim.training.warm_start import warm_start
 from redcrl_jsbsim.safe_yaml import parse_yaml, read_mapping
 from redcrl_jsbsim.validate import check_seed
 
@@ -191,7 +190,7 @@ def _warm_start(trainer: Trainer, run: dict[str, Any]) -> None:
     """``--init-from`` (and ``--init-replay``): the new run starts from another run's networks and buffer
     (:mod:`~redcrl_jsbsim.training.warm_start`)."""
     if run.get("init_from"):
-        trainer.init_from = warm_start(trainer, run["init_from"], bool(run.get("init_replay")))
+        trainer.warm_start_from(run["init_from"], bool(run.get("init_replay")))
 
 
 def _warm_start_keys(trainer: Trainer, run: dict[str, Any]) -> dict[str, Any]:
@@ -224,7 +223,7 @@ def _resumed_run(args: argparse.Namespace, held: contextlib.ExitStack) -> tuple[
         state = load_checkpoint(ckpt, algo=config["algo"])
         check_run_fields(state, ckpt)
         check_matches(config, run_dir.config_file, state, ckpt)
-        rows = read_episode_rows(run_dir, state["progress"]["episode"])
+        rows = read_episode_rows(run_dir, Position.of_checkpoint(state).episode)
         trainer = Trainer.from_state(state, ckpt, device)
     else:  # killed during its first episode: nothing to continue, start it again as configured
         rows = read_episode_rows(run_dir, 0)

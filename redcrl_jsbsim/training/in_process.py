@@ -11,20 +11,15 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from redcrl_jsbsim.agent.config import AgentConfig
-from redcrl_jsbsim.agent.replay import SequenceReplay
 from redcrl_jsbsim.episodes.rollout import EpisodeStart
 
 
 class LearningRun(Protocol):
     """What the in-process learner uses of its :class:`~redcrl_jsbsim.training.training.Trainer`."""
 
-    config: AgentConfig
-    replay: SequenceReplay
-    env_steps: int
-
-    def learn(self) -> None:
-        """Make the updates due on the step just stored."""
+    def store_step(self, obs: np.ndarray, action: np.ndarray, reward: float, next_obs: np.ndarray, terminated: bool,
+                   truncated: bool, success_distance_m: float | None) -> None:
+        """Store one step, count it and make the updates due on it."""
 
 
 class InProcessLearning:
@@ -39,12 +34,9 @@ class InProcessLearning:
 
     def on_step(self, env: Any, action: np.ndarray, obs: np.ndarray, reward: float, terminated: bool,
                 truncated: bool, info: dict[str, Any]) -> None:
-        t = self.trainer
         success = terminated and info["reason"] == "success"
-        t.replay.add(self._obs, action, reward, obs, terminated, truncated,
-                     success_distance_m=info["distance_to_target_m"] if success else None)
-        t.env_steps += 1
-        t.learn()
+        self.trainer.store_step(self._obs, action, reward, obs, terminated, truncated,
+                                info["distance_to_target_m"] if success else None)
         self._obs = obs
 
     def on_episode_end(self, env: Any, info: dict[str, Any]) -> None:

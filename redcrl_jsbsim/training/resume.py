@@ -14,7 +14,7 @@ import math
 import re
 import sys
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 from redcrl_jsbsim.agent.config import RENAMED, AgentConfig
 from redcrl_jsbsim.errors import ConfigError
@@ -23,6 +23,47 @@ from redcrl_jsbsim.episodes.seeding import LEGACY_SCHEME, SCHEMES
 from redcrl_jsbsim.validate import check_seed
 
 _SHA256 = re.compile(r"[0-9a-f]{64}")
+
+
+class Position(NamedTuple):
+    """Where a run stands, worked out here only: :meth:`~redcrl_jsbsim.training.training.Trainer.position` of a
+    live run, :meth:`of_checkpoint` of a saved one (resume, the sweep's run status); checkpoints and validation
+    snapshots store its counters."""
+
+    episode: int
+    """Episodes finished."""
+    env_steps: int
+    updates: int
+    wall_s: float
+    """Training wall time over all sessions of the run."""
+    stage: int
+    """The curriculum stage (0-based)."""
+
+    @classmethod
+    def of_checkpoint(cls, state: dict[str, Any]) -> Position:
+        """The position a checkpoint (read by :func:`~redcrl_jsbsim.agent.checkpoint.load_checkpoint`) was
+        written at."""
+        progress = state["progress"]
+        return cls(int(progress["episode"]), int(progress["env_steps"]), int(state["agent"]["learner"]["updates"]),
+                   float(progress["wall_s"]), int(state["curriculum"]["stage"]))
+
+    def counters(self) -> dict[str, Any]:
+        """Episode, env steps, updates and wall time (a validation snapshot's keys)."""
+        return {"episode": self.episode, "env_steps": self.env_steps, "updates": self.updates, "wall_s": self.wall_s}
+
+    def spent(self, episodes: int, max_wall_s: float | None) -> str | None:
+        """"done" once ``episodes`` episodes are finished, "out of time" once the wall time reaches ``max_wall_s``
+        (None: no limit), else None: the run goes on."""
+        if self.episode >= episodes:
+            return "done"
+        return "out of time" if max_wall_s is not None and self.wall_s >= max_wall_s else None
+
+
+def progress_section(counters: dict[str, Any], worker_starts: int) -> dict[str, Any]:
+    """A checkpoint's ``progress``: a position's (or snapshot's) episode, env steps and wall time, and the
+    worker starts."""
+    return {"episode": counters["episode"], "env_steps": counters["env_steps"], "wall_s": counters["wall_s"],
+            "worker_starts": worker_starts}
 
 
 def check_run_fields(state: dict[str, Any], path: Path) -> dict[str, Any]:

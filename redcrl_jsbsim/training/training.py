@@ -52,7 +52,7 @@ from redcrl_jsbsim.stopping import Graceful
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.training.in_process import InProcessLearning
 from redcrl_jsbsim.episodes.rollout import EpisodeObserver, EpisodeResult, EpisodeStart, env_for, run_episode
-from redcrl_jsbsim.training.resume import check_run_fields
+from redcrl_jsbsim.training.resume import Position, check_run_fields, progress_section
 from redcrl_jsbsim.training.run_dir import RunDir
 from redcrl_jsbsim.training.schedule import updates_due_on, updates_owed
 from redcrl_jsbsim.episodes.seeding import SCHEME, agent_seeds, episode_seed, replay_seeds
@@ -63,7 +63,8 @@ from redcrl_jsbsim.episodes.validators import Validator, local_validator
 
 
 class Trainer:
-    """Env, agent, replay and curriculum of one run, and the loop that drives them."""
+    """Env, agent, replay and curriculum of one run, and the loop that drives them. Only its own methods change
+    its state (observers, warm starts, the feeds' steps and wall time; tests/test_trainer_state.py checks)."""
 
     def __init__(self, config: AgentConfig, scenario: str | Path, seed: int, device: torch.device,
                  seeding: int = SCHEME) -> None:
@@ -120,6 +121,48 @@ class Trainer:
     def updates(self) -> int:
         return self.agent.learner.updates
 
+    def position(self) -> Position:
+        """Where the run stands (episode, env steps, updates, wall time, curriculum stage)."""
+        return Position(self.episode, self.env_steps, self.updates, self.wall_s, self.curriculum.stage)
+
+    # -- what others hand in ----------------------------------------------------------
+    def add_observer(self, observer: EpisodeObserver) -> None:
+        """Let ``observer`` see the in-process episodes (after the learner); closed with the trainer."""
+        self.observers.append(observer)
+
+    def warm_start_from(self, source: str | Path, with_replay: bool = False) -> None:
+        """Start a new run from the networks (and with ``with_replay`` the replay buffer) of ``source``
+        (:func:`~redcrl_jsbsim.training.warm_start.warm_start`); recorded as :attr:`init_from`."""
+        from redcrl_jsbsim.training.warm_start import warm_start  # it imports Trainer (for types)
+
+        self.init_from = warm_start(self, source, with_replay)
+
+    def store_step(self, obs: np.ndarray, action: np.ndarray, reward: float, next_obs: np.ndarray, terminated: bool,
+                   truncated: bool, success_distance_m: float | None) -> None:
+        """Store one in-process step, count it and make the updates due on it."""
+        self.replay.add(obs, action, reward, next_obs, terminated, truncated, success_distance_m=success_distance_m)
+        self.env_steps += 1
+        self.learn()
+
+    def store_episode(self, obs: np.ndarray, actions: np.ndarray, rewards: np.ndarray, terminated: bool,
+                      truncated: bool, success_distance_m: float | None) -> None:
+        """Store a whole episode played elsewhere (a worker's) and count its steps; no updates."""
+        self.replay.add_episode(obs, actions, rewards, terminated, truncated, success_distance_m=success_distance_m)
+        self.env_steps += len(actions)
+
+    def add_wall_time(self, seconds: float) -> None:
+        """Count ``seconds`` (a feed's or a validation's wait) as training wall time."""
+        self.wall_s += seconds
+
+    def next_worker_start(self) -> int:
+        """The index of a rollout worker start (its seeds), counted over all sessions."""
+        self.worker_starts += 1
+        return self.worker_starts - 1
+
+    def request_stop(self) -> None:
+        """End :func:`train` after the episode in play (the first Ctrl-C or SIGTERM)."""
+        self.stop_requested = True
+
     # -- one episode ------------------------------------------------------------------
     def run_episode(self) -> EpisodeSummary:
         """Play and learn one episode in this process, to its end even after a Ctrl-C (see the module doc)."""
@@ -128,7 +171,7 @@ class Trainer:
         env_seed = episode_seed(self.seed, self.episode, self.seeding)
         begin = EpisodeStart(self.episode, env_seed, {"r_det_m": r_det}, stage)
         result = run_episode(self.env, self.agent, begin, [self._learning, *self.observers])
-        self.wall_s += time.perf_counter() - start
+        self.add_wall_time(time.perf_counter() - start)
         return self.finish_episode(result, r_det, stage, version)
 
     def finish_episode(self, result: EpisodeResult, r_det: float, stage: int, version: int) -> EpisodeSummary:
@@ -201,8 +244,7 @@ class Trainer:
             "replay_rng": self.replay_rng.bit_generator.state,
             "curriculum": self.curriculum.state_dict(),
             "run": self.run_section(),
-            "progress": {"episode": self.episode, "env_steps": self.env_steps, "wall_s": self.wall_s,
-                         "worker_starts": self.worker_starts},
+            "progress": progress_section(self.position().counters(), self.worker_starts),
             "torch_rng": torch.get_rng_state(),
             "validation": self.validation.state_dict(),
         }
@@ -221,15 +263,13 @@ class Trainer:
             torch.set_rng_state(state["torch_rng"])
             if "validation" in state:  # absent in checkpoints written before validation existed
                 self.validation.load_state_dict(state["validation"])
-            progress = state["progress"]
+            position = Position.of_checkpoint(state)
         except ConfigError as exc:
             raise ConfigError(source, exc.field, exc.expected) from None
         except (KeyError, RuntimeError, ValueError, TypeError) as exc:
             raise ConfigError(source, None, f"a checkpoint of this run's configuration ({exc})") from None
-        self.episode = int(progress["episode"])
-        self.env_steps = int(progress["env_steps"])
-        self.wall_s = float(progress["wall_s"])
-        self.worker_starts = int(progress.get("worker_starts", 0))
+        self.episode, self.env_steps, self.wall_s = position.episode, position.env_steps, position.wall_s
+        self.worker_starts = int(state["progress"].get("worker_starts", 0))
 
     @classmethod
     def from_checkpoint(cls, path: Path, device: torch.device, algo: str | None = None) -> Trainer:
@@ -291,9 +331,9 @@ def train(trainer: Trainer, run: RunDir, episodes: int, progress: bool = True, m
         with Graceful(trainer, tqdm.write, "finishing this episode, then writing a checkpoint"):
             if validation is not None:
                 validation.step(events)  # a resumed run plays the validation in flight at its checkpoint again
-            while trainer.episode < episodes and not trainer.validation.stopped:
-                if max_wall_s is not None and trainer.wall_s >= max_wall_s:
-                    status = "out of time"
+            while not trainer.validation.stopped:
+                if (spent := trainer.position().spent(episodes, max_wall_s)) is not None:
+                    status = spent
                     break
                 summary = feed.run_episode()
                 if summary is None:

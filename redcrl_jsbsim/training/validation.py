@@ -40,6 +40,7 @@ from redcrl_jsbsim.episodes.evaluation import summarize, wilson_interval
 from redcrl_jsbsim.episodes.validators import Validator, validation_job
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.policy import export_policy, read_card
+from redcrl_jsbsim.training.resume import Position, progress_section
 from redcrl_jsbsim.training.run_dir import RunDir
 from redcrl_jsbsim.training.tb_events import EventLog
 
@@ -104,12 +105,13 @@ class ValidatedRun(Protocol):
     validation: ValidationState
     episode: int
     env_steps: int
-    wall_s: float
     worker_starts: int
 
-    @property
-    def updates(self) -> int:
-        """Learner updates made."""
+    def position(self) -> Position:
+        """Where the run stands."""
+
+    def add_wall_time(self, seconds: float) -> None:
+        """Count ``seconds`` as training wall time."""
 
     def run_section(self) -> dict[str, Any]:
         """The checkpoint's ``run`` section."""
@@ -168,8 +170,7 @@ class Validation:
 
     def _start(self) -> None:
         t = self.trainer
-        self.state.pending = {"episode": t.episode, "env_steps": t.env_steps, "updates": t.updates,
-                              "wall_s": t.wall_s, "agent": copy.deepcopy(t.agent.state_dict())}
+        self.state.pending = {**t.position().counters(), "agent": copy.deepcopy(t.agent.state_dict())}
 
     def _ensure_launched(self) -> None:
         """Hand the snapshot in flight to the validator unless it has it (a resumed session's first call)."""
@@ -181,7 +182,7 @@ class Validation:
         self.validator.start(validation_job(t.config, t.scenario, snap["agent"]))
         self._running = snap["episode"]
         self._launch_s = time.perf_counter() - started  # an in-process validation plays here
-        t.wall_s += self._launch_s
+        t.add_wall_time(self._launch_s)
 
     def _apply(self, events: EventLog, at: int) -> None:
         st, t, cfg = self.state, self.trainer, self.trainer.config
@@ -193,7 +194,7 @@ class Validation:
             raise RuntimeError(f"validation of episode {snap['episode']}: {len(results)} results of "
                                f"{cfg.validation_episodes} episodes")
         s = summarize(results)
-        t.wall_s += time.perf_counter() - started  # the learner's wait is training wall time
+        t.add_wall_time(time.perf_counter() - started)  # the learner's wait is training wall time
         waited = time.perf_counter() - started + self._launch_s
         low, high = wilson_interval(s.successes, s.episodes)
         tts = s.mean_time_to_success_s
@@ -233,8 +234,7 @@ class Validation:
         t = self.trainer
         state = {"algo": t.config.algo, "obs_dim": t.agent.obs_dim, "act_dim": t.agent.act_dim,
                  "config": t.config.to_dict(), "agent": snap["agent"], "run": t.run_section(),
-                 "progress": {"episode": snap["episode"], "env_steps": snap["env_steps"], "wall_s": snap["wall_s"],
-                              "worker_starts": t.worker_starts},
+                 "progress": progress_section(snap, t.worker_starts),
                  "validation": record}
         write_atomically(self.best_file, lambda f: write_checkpoint(f, state))
         self.on_disk = record

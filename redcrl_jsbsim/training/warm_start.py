@@ -37,7 +37,7 @@ returns were summed (the window is ``history_len``, a shape field)."""
 def warm_start(trainer: Trainer, source: str | Path, with_replay: bool = False) -> str:
     """Copy the networks of ``source`` (a run directory, checkpoint, policy file or shipped policy name), and with
     ``with_replay`` its replay buffer, into a new run's ``trainer``; returns the resolved file (recorded as the
-    run's ``init_from``)."""
+    run's ``init_from``). Called by :meth:`~redcrl_jsbsim.training.training.Trainer.warm_start_from`."""
     agent = trainer.agent
     state = load_checkpoint(source, obs_dim=agent.obs_dim, act_dim=agent.act_dim, policy_ok=True)
     file = resolve(source)

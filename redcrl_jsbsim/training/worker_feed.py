@@ -65,9 +65,7 @@ class WorkerFeed:
 
     def _spec(self, slot: int) -> WorkerSpec:
         t = self.trainer
-        spec = WorkerSpec(t.config.to_dict(), t.scenario, t.seed, slot, t.worker_starts, self._observers)
-        t.worker_starts += 1
-        return spec
+        return WorkerSpec(t.config.to_dict(), t.scenario, t.seed, slot, t.next_worker_start(), self._observers)
 
     def publish(self) -> None:
         t = self.trainer
@@ -81,7 +79,7 @@ class WorkerFeed:
         start = time.perf_counter()
         while True:
             if t.stop_requested:
-                t.wall_s += time.perf_counter() - start
+                t.add_wall_time(time.perf_counter() - start)
                 return None
             if t.update_owed():  # the updates owed for the steps booked so far come first
                 t.update()
@@ -92,10 +90,9 @@ class WorkerFeed:
                 break
             self._pending.extend(self.pool.poll(IDLE_WAIT_S))
         data = self._pending.popleft()
-        t.replay.add_episode(data.obs, data.actions, data.rewards, data.terminated, data.truncated,
-                             success_distance_m=data.result.final_distance_m if data.result.success else None)
-        t.env_steps += data.result.steps
-        t.wall_s += time.perf_counter() - start
+        t.store_episode(data.obs, data.actions, data.rewards, data.terminated, data.truncated,
+                        data.result.final_distance_m if data.result.success else None)
+        t.add_wall_time(time.perf_counter() - start)
         summary = t.finish_episode(data.result, data.r_det, data.stage, data.version)
         if t.curriculum.stage != self._stage:
             self.publish()
