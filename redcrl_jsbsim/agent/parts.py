@@ -63,8 +63,11 @@ def build_noise(config: AgentConfig, act_dim: int) -> ExplorationNoise:
     return NOISES.get(config.noise)(config, act_dim)
 
 
-def build_curriculum(config: AgentConfig, scenario: Scenario) -> DetectionCurriculum:
-    """The R_det schedule ``config.curriculum`` names over ``scenario``."""
+def build_curriculum(config: AgentConfig, scenario: Scenario | None) -> DetectionCurriculum:
+    """The R_det schedule ``config.curriculum`` names over ``scenario``; without one (a plain Gymnasium env) a
+    single fixed stage (its R_det, 1 m, is never handed to the env)."""
+    if scenario is None:
+        return DetectionCurriculum.fixed(1.0, config.dsr_window, config.csr)
     return CURRICULA.get(config.curriculum)(config, scenario)
 
 

@@ -172,7 +172,7 @@ def _new_run(args: argparse.Namespace, held: contextlib.ExitStack) -> tuple[Trai
     trainer = Trainer(config, run["scenario"], run["seed"], device)
     try:
         _warm_start(trainer, run)
-        path = path or default_run_dir(RUNS_DIR, config.algo, trainer.env.unwrapped.scenario.name, run["seed"])
+        path = path or default_run_dir(RUNS_DIR, config.algo, trainer.adapter.name, run["seed"])
         check_new_run_dir(path)
         run_dir = RunDir(path)
         held.callback(run_dir.lock.release)
@@ -272,7 +272,7 @@ def _train(args: argparse.Namespace, held: contextlib.ExitStack) -> int:
     try:
         attach_observers(trainer, run_dir, args)
         set_cpu_threads(trainer.config, trainer.agent.device)
-        print(f"{trainer.config.algo} on {trainer.env.unwrapped.scenario.name}, seed {trainer.seed}, device "
+        print(f"{trainer.config.algo} on {trainer.adapter.name}, seed {trainer.seed}, device "
               f"{trainer.agent.device}, episodes {trainer.episode} -> {episodes}, run dir {run_dir.path}", flush=True)
         max_wall_s = None if args.max_minutes is None else 60.0 * args.max_minutes
         with open_feed(trainer, run_dir, args) as feed:

@@ -15,6 +15,7 @@ from typing import Any, NamedTuple, Protocol
 import gymnasium as gym
 import numpy as np
 
+from redcrl_jsbsim.env import contract
 from redcrl_jsbsim.env.make import env_for, make_env
 
 __all__ = ["EpisodeObserver", "EpisodeResult", "EpisodeStart", "Policy", "env_for", "make_env", "run_episode"]
@@ -57,7 +58,7 @@ class EpisodeObserver(Protocol):
 class EpisodeResult(NamedTuple):
     episode: int
     seed: int
-    reason: str  #: final info["reason"]: success, threat, left_zone, altitude, diverged, time_limit
+    reason: str  #: :func:`~redcrl_jsbsim.env.contract.end_reason` (LRGDE: success, threat, left_zone, ...)
     success: bool
     threat_index: int
     steps: int
@@ -89,7 +90,7 @@ def run_episode(env: gym.Env, policy: Policy, start: EpisodeStart,
             break
     for observer in observers:
         observer.on_episode_end(env, info)
-    reason = str(info["reason"])
-    dt = env.unwrapped.scenario.timing.decision_period_s
-    return EpisodeResult(start.episode, start.seed, reason, reason == "success", int(info["threat_index"]), steps,
-                         steps * dt, ret, float(info["distance_to_target_m"]), float(info["r_det_m"]), act_time)
+    reason = contract.end_reason(info, truncated)
+    dt = contract.adapter_for(env).decision_period_s
+    return EpisodeResult(start.episode, start.seed, reason, reason == contract.SUCCESS, contract.threat_index(info),
+                         steps, steps * dt, ret, contract.distance_m(info), contract.r_det_m(info), act_time)

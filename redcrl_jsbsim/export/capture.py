@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from redcrl_jsbsim.env import contract
 from redcrl_jsbsim.env.operator import edit_to_json
 from redcrl_jsbsim.env.sensor_errors import Sensed
 from redcrl_jsbsim.env.snapshot import EntitySnapshot, ThreatSnapshot, WorldSnapshot
@@ -89,7 +90,8 @@ def jsonable_options(options: Mapping[str, Any] | None) -> dict[str, Any]:
 
 
 class EpisodeCapture:
-    """Accumulate one episode of an env (its ``unwrapped`` LRGDE) into a :class:`Recording`.
+    """Accumulate one episode of an env (its LRGDE world, :meth:`~redcrl_jsbsim.env.contract.EnvAdapter.world`)
+    into a :class:`Recording`.
 
     The row buffers are sized for the scenario's longest episode and reused
     across episodes; they grow (doubling) should an episode run longer.
@@ -109,6 +111,7 @@ class EpisodeCapture:
         self._rewards: list[float] = []
         self._events: list[EpisodeEvent] = []
         self._scenario: tuple[Any, ScenarioSource] | None = None
+        self._world: Any = None
 
     def _scenario_source(self, scenario: Any) -> ScenarioSource:
         """Read and dump the scenario once per scenario object, not once per episode."""
@@ -119,14 +122,14 @@ class EpisodeCapture:
     def begin(self, env: Any, info: Mapping[str, Any], seed: int | None, episode_index: int,
               options: Mapping[str, Any] | None, env_id: str, stage: int | None = None) -> None:
         """Call right after ``env.reset``."""
-        core = env.unwrapped
+        core = self._world = contract.adapter_for(env).world()
         snapshot = core.snapshot()
         scenario = core.scenario
         self._header = EpisodeHeader(
             seed=seed, episode_index=episode_index, env_id=env_id, options=jsonable_options(options),
             scenario=self._scenario_source(scenario), aircraft=core.flight.spec.name,
             ref_lat_deg=snapshot.ref_lat_deg, ref_lon_deg=snapshot.ref_lon_deg,
-            decision_period_s=scenario.timing.decision_period_s, r_det_m=float(info["r_det_m"]), stage=stage,
+            decision_period_s=scenario.timing.decision_period_s, r_det_m=contract.r_det_m(info), stage=stage,
             software=software_versions(),
         )
         self._n_threats = len(snapshot.threats)
@@ -137,27 +140,27 @@ class EpisodeCapture:
             self._written = np.empty(rows, dtype=bool)
         self._n = 0
         self._last_threats = None
-        self._append(snapshot, info["distance_to_target_m"])
+        self._append(snapshot, contract.distance_m(info))
         self._actions, self._rewards = [], []
         self._events = self._tracker.reset(snapshot.t_s, info, stage)
 
     def add(self, env: Any, action: Any, reward: float, info: Mapping[str, Any]) -> None:
         """Call right after ``env.step(action)``."""
-        snapshot = env.unwrapped.snapshot()
-        self._append(snapshot, info["distance_to_target_m"])
+        snapshot = self._world.snapshot()
+        self._append(snapshot, contract.distance_m(info))
         action = np.asarray(action)
         self._actions.append(action.tolist())  # exact for every float dtype; the dtype is kept beside
         self._action_dtype = action.dtype
         self._rewards.append(float(reward))
-        edits = env.unwrapped.edits
+        edits = self._world.edits
         if len(edits) != len(self._header.edits):  # type: ignore[union-attr]
             self._header.edits = [{"step": step, **edit_to_json(e)} for step, e in edits]  # type: ignore[union-attr]
         events = self._tracker.step(snapshot.step, snapshot.t_s, info)
         if events:
             self._events.extend(events)
-            if info.get("reason") is not None:
-                self._header.reason = info["reason"]  # type: ignore[union-attr]
-                self._header.threat_index = int(info.get("threat_index", -1))  # type: ignore[union-attr]
+            if info.get(contract.REASON) is not None:
+                self._header.reason = info[contract.REASON]  # type: ignore[union-attr]
+                self._header.threat_index = contract.threat_index(info)  # type: ignore[union-attr]
 
     def _append(self, snapshot: WorldSnapshot, distance_m: float) -> None:
         n = self._n

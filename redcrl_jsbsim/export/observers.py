@@ -10,6 +10,7 @@ import gymnasium as gym
 import numpy as np
 
 from redcrl_jsbsim import ENV_ID
+from redcrl_jsbsim.env import contract
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.validate import check_output_dir
 from redcrl_jsbsim.export.acmi import AcmiWriter, derived_columns
@@ -73,25 +74,26 @@ class MavlinkObserver:
     def __init__(self, link: MavlinkLink) -> None:
         self.link = link
         self._tracker = EventTracker()
+        self._world: Any = None
 
     def on_reset(self, env: gym.Env, obs: np.ndarray, info: dict[str, Any], start: EpisodeStart) -> None:
-        core = env.unwrapped
+        core = self._world = contract.adapter_for(env).world()
         if self.link.operator is not None:
             self.link.operator.attach(env)
         snapshot = core.snapshot()
-        self.link.set_params(episode_params(float(info["r_det_m"]), len(snapshot.threats),
+        self.link.set_params(episode_params(contract.r_det_m(info), len(snapshot.threats),
                                             core.scenario.timing.decision_period_s))
         self.link.begin_episode()
         events = self._tracker.reset(snapshot.t_s, info)
-        self.link.send_frame(frame_from_snapshot(snapshot, info["distance_to_target_m"]), events)
+        self.link.send_frame(frame_from_snapshot(snapshot, contract.distance_m(info)), events)
 
     def on_step(self, env: gym.Env, action: np.ndarray, obs: np.ndarray, reward: float, terminated: bool,
                 truncated: bool, info: dict[str, Any]) -> None:
-        snapshot = env.unwrapped.snapshot()
+        snapshot = self._world.snapshot()
         if self.link.operator is not None:
             self.link.operator.stepped()
         events = self._tracker.step(snapshot.step, snapshot.t_s, info)
-        self.link.send_frame(frame_from_snapshot(snapshot, info["distance_to_target_m"]), events)
+        self.link.send_frame(frame_from_snapshot(snapshot, contract.distance_m(info)), events)
 
     def on_episode_end(self, env: gym.Env, info: dict[str, Any]) -> None:
         self.link.service()
@@ -110,10 +112,11 @@ class TacviewObserver:
         self._header: list[str] = []
         self._tracker = EventTracker()
         self._offset_s = 0.0
+        self._world: Any = None
         server.set_join_lines(lambda: self._header + (self._writer.state_lines() if self._writer else []))
 
     def on_reset(self, env: gym.Env, obs: np.ndarray, info: dict[str, Any], start: EpisodeStart) -> None:
-        core = env.unwrapped
+        core = self._world = contract.adapter_for(env).world()
         snapshot = core.snapshot()
         lines: list[str] = []
         if self._writer is None:
@@ -128,11 +131,11 @@ class TacviewObserver:
 
     def on_step(self, env: gym.Env, action: np.ndarray, obs: np.ndarray, reward: float, terminated: bool,
                 truncated: bool, info: dict[str, Any]) -> None:
-        snapshot = env.unwrapped.snapshot()
+        snapshot = self._world.snapshot()
         self._send(snapshot, info, self._tracker.step(snapshot.step, snapshot.t_s, info))
 
     def _send(self, snapshot, info: dict[str, Any], events, lines: list[str] | None = None) -> None:
-        row = frame_from_snapshot(snapshot, info["distance_to_target_m"])._asdict()
+        row = frame_from_snapshot(snapshot, contract.distance_m(info))._asdict()
         radii = [(t.influence_radius_m, t.cutoff_radius_m) for t in snapshot.threats]
         moving = [t.speed_mps > 0.0 for t in snapshot.threats]
         frame = self._writer.frame_lines(row, derived_columns(row), radii, moving, events,  # type: ignore[union-attr]

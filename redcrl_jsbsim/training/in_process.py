@@ -11,6 +11,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from redcrl_jsbsim.env import contract
 from redcrl_jsbsim.episodes.rollout import EpisodeStart
 
 
@@ -34,9 +35,9 @@ class InProcessLearning:
 
     def on_step(self, env: Any, action: np.ndarray, obs: np.ndarray, reward: float, terminated: bool,
                 truncated: bool, info: dict[str, Any]) -> None:
-        success = terminated and info["reason"] == "success"
+        success = contract.is_success(info, terminated)
         self.trainer.store_step(self._obs, action, reward, obs, terminated, truncated,
-                                info["distance_to_target_m"] if success else None)
+                                contract.distance_m(info) if success else None)
         self._obs = obs
 
     def on_episode_end(self, env: Any, info: dict[str, Any]) -> None:

@@ -36,6 +36,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any, Protocol
 
+import gymnasium as gym
 import numpy as np
 import torch
 from tqdm import tqdm
@@ -51,6 +52,7 @@ from redcrl_jsbsim.atomic import write_atomically
 from redcrl_jsbsim.stopping import Graceful
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.training.in_process import InProcessLearning
+from redcrl_jsbsim.env.contract import adapter_for
 from redcrl_jsbsim.episodes.rollout import EpisodeObserver, EpisodeResult, EpisodeStart, env_for, run_episode
 from redcrl_jsbsim.training.resume import Position, check_run_fields, progress_section
 from redcrl_jsbsim.training.run_dir import RunDir
@@ -67,16 +69,18 @@ class Trainer:
     its state (observers, warm starts, the feeds' steps and wall time; tests/test_trainer_state.py checks)."""
 
     def __init__(self, config: AgentConfig, scenario: str | Path, seed: int, device: torch.device,
-                 seeding: int = SCHEME) -> None:
-        self.env = env_for(scenario)
-        sc = self.env.unwrapped.scenario
+                 seeding: int = SCHEME, env: gym.Env | None = None) -> None:
+        self.env = env_for(scenario) if env is None else env
+        """The env trained on: LRGDE on ``scenario``, or any Gymnasium ``env`` handed in (``scenario`` names it)."""
+        self.adapter = sc = adapter_for(self.env)
+        """All the trainer reads of the env beyond Gymnasium's API (:mod:`~redcrl_jsbsim.env.contract`)."""
         if config.gamma is None:
-            if sc.reward.gamma >= 1.0:
+            if sc.reward_gamma >= 1.0:
                 self.env.close()
                 raise ConfigError(sc.source, "reward.gamma", "below 1 for an agent without its own gamma: this "
                                   "scenario's shaping is undiscounted, so set the agent's (--set gamma=0.99)")
-            config = dataclasses.replace(config, gamma=sc.reward.gamma)
-        if config.stage_switch == "relabel" and sc.reward.zero_terminal_potential:
+            config = dataclasses.replace(config, gamma=sc.reward_gamma)
+        if config.stage_switch == "relabel" and sc.zero_terminal_potential:
             self.env.close()
             raise ConfigError(sc.source, "reward.zero_terminal_potential", "false with stage_switch: relabel (a "
                               "relabelled success would keep the zeroed potential of a terminal step)")
@@ -96,8 +100,8 @@ class Trainer:
         self.agent.explore = True
         self.replay = build_replay(config, obs_dim, act_dim)
         self.replay_rng = np.random.default_rng(replay_seeds(self.seed, seeding))
-        self.curriculum = build_curriculum(config, sc)
-        self.success_bonus = sc.reward.basic.success
+        self.curriculum = build_curriculum(config, sc.scenario)
+        self.success_bonus = sc.success_bonus
         """R_b of a success: what ``stage_switch: relabel`` takes off a stale success."""
         self.reset_curriculum_factor()
         self.episode = 0
@@ -169,7 +173,7 @@ class Trainer:
         start = time.perf_counter()
         r_det, stage, version = self.curriculum.r_det, self.curriculum.stage, self.updates
         env_seed = episode_seed(self.seed, self.episode, self.seeding)
-        begin = EpisodeStart(self.episode, env_seed, {"r_det_m": r_det}, stage)
+        begin = EpisodeStart(self.episode, env_seed, self.adapter.reset_options(r_det), stage)
         result = run_episode(self.env, self.agent, begin, [self._learning, *self.observers])
         self.add_wall_time(time.perf_counter() - start)
         return self.finish_episode(result, r_det, stage, version)
