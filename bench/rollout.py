@@ -25,7 +25,7 @@ from typing import Any
 import torch
 
 from redcrl_jsbsim.agent.presets import make_config
-from redcrl_jsbsim.episodes.process_pool import ProcessPool
+from redcrl_jsbsim.episodes.pool import LocalPool
 from redcrl_jsbsim.training.training import Trainer
 from redcrl_jsbsim.training.worker_feed import WorkerFeed
 
@@ -84,7 +84,7 @@ def bench(backend: str, seconds: float, rounds: int) -> None:
         connect(num_cpus=os.cpu_count())
         make_pool: Any = RayPool
     else:
-        make_pool = ProcessPool
+        make_pool = LocalPool
     trainer = make_trainer()
     try:
         # Alternating rounds: this machine's single-core speed drifts by +-10 % from one window to the next

@@ -19,7 +19,7 @@ from redcrl_jsbsim.agent.presets import make_config
 from redcrl_jsbsim.export.recording import load_recording
 from redcrl_jsbsim.export.verify import compare, resimulate
 from redcrl_jsbsim.paths import PROJECT_ROOT
-from redcrl_jsbsim.episodes.process_pool import ProcessPool
+from redcrl_jsbsim.episodes.pool import LocalPool
 from redcrl_jsbsim.training.run_dir import RunDir
 from redcrl_jsbsim.training.training import Trainer, train
 from redcrl_jsbsim.training.worker_feed import WorkerFeed
@@ -56,7 +56,7 @@ def test_a_killed_worker_is_reported_and_replaced(tmp_path: Path) -> None:
     run.create({"algo": "td3"})
     messages: list[str] = []
     try:
-        with WorkerFeed(trainer, 2, ProcessPool, report=messages.append) as feed:
+        with WorkerFeed(trainer, 2, LocalPool, report=messages.append) as feed:
             first = feed.run_episode()
             victim = feed.pool.pids()[0]
             os.kill(victim, signal.SIGKILL)

@@ -112,9 +112,9 @@ def open_feed(trainer: Trainer, run_dir: RunDir, args: argparse.Namespace) -> Co
 
         pool: Any = functools.partial(RayPool, address=args.ray_address)
     else:
-        from redcrl_jsbsim.episodes.process_pool import ProcessPool
+        from redcrl_jsbsim.episodes.pool import LocalPool
 
-        pool = ProcessPool
+        pool = LocalPool
     return WorkerFeed(trainer, args.workers, pool, observers=observers)
 
 

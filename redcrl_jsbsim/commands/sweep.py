@@ -35,6 +35,7 @@ from redcrl_jsbsim.commands.train import parse_set
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.locking import FolderLock
 from redcrl_jsbsim.episodes import ray_pool
+from redcrl_jsbsim.episodes.pool import import_path
 from redcrl_jsbsim.experiments.comparison import write_comparison
 from redcrl_jsbsim.training.resume import Position
 from redcrl_jsbsim.training.run_dir import RunDir
@@ -101,8 +102,7 @@ def train_argv(args: argparse.Namespace, algo: str, seed: int, path: Path, statu
 
 def child_environment() -> dict[str, str]:
     """The runs import this very package (a checkout first on PYTHONPATH, as here)."""
-    paths = [str(Path(__file__).resolve().parents[2]), os.environ.get("PYTHONPATH", "")]
-    return {**os.environ, "PYTHONPATH": os.pathsep.join(p for p in paths if p)}
+    return {**os.environ, "PYTHONPATH": import_path(os.environ.get("PYTHONPATH", ""))}
 
 
 def run_all(jobs: list[tuple[str, list[str]]], parallel: int, out: Path) -> list[str]:

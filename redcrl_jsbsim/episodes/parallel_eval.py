@@ -8,67 +8,41 @@ on the episode (a recorder naming its files by episode and seed) see the same ep
 
 A worker that dies (killed, out of memory, a crash in native code) is reported and replaced, and its episode
 is played again from its seed by the replacement, so the results are still those of the serial evaluation.
-An episode whose worker dies :data:`MAX_DEATHS` times raises :class:`~redcrl_jsbsim.errors.WorkerFailure`.
-Workers ignore SIGINT and SIGTERM (they are the caller's), and leave as soon as the caller's end of their pipe
-closes, so none outlives the evaluation or the process that started it, even when that one is killed.
+An episode whose worker dies :data:`~redcrl_jsbsim.episodes.deaths.MAX_DEATHS` times raises
+:class:`~redcrl_jsbsim.errors.WorkerFailure`. The workers are a :class:`~redcrl_jsbsim.episodes.pool.LocalPool`
+with :class:`~redcrl_jsbsim.episodes.deaths.PlayAgain`: none outlives the evaluation or the process that started it.
 """
 
 from __future__ import annotations
 
-import multiprocessing as mp
-import os
-import queue
 import sys
-import threading
 from collections.abc import Callable, Iterator, Sequence
-from multiprocessing.connection import Connection, wait
 from typing import Any
 
 import gymnasium as gym
 import torch
 from tqdm import tqdm
 
-from redcrl_jsbsim.errors import WorkerFailure
-from redcrl_jsbsim.stopping import ignore_stops
-from redcrl_jsbsim.episodes.piped_process import PipedProcess, build_or_leave, send_or_leave
+from redcrl_jsbsim.episodes.deaths import PlayAgain
+from redcrl_jsbsim.episodes.pool import LocalPool
 from redcrl_jsbsim.episodes.rollout import EpisodeObserver, EpisodeResult, EpisodeStart, Policy, run_episode
-
-MAX_DEATHS = 3
-"""Worker deaths while playing one episode before the evaluation gives up."""
 
 ObserverFactory = Callable[[], Sequence[EpisodeObserver]]
 Factories = tuple[Callable[[], gym.Env], Callable[[gym.Env], Policy], ObserverFactory | None]
 
 
-def _worker_main(factories: Factories, starts: Connection, results: Connection) -> None:
-    ignore_stops()  # SIGINT and SIGTERM are the parent's to handle; it ends its workers
-    torch.set_num_threads(1)
-    todo: queue.SimpleQueue[EpisodeStart] = queue.SimpleQueue()
+class _EvaluationPlayer:
+    """In an evaluation worker: its own env, policy and observers, playing the episodes it is sent."""
 
-    def receive() -> None:
-        try:
-            while True:
-                todo.put(starts.recv())
-        except (EOFError, OSError):
-            os._exit(0)  # the evaluation ended or its process died: leave now, mid-episode or not
+    def __init__(self, factories: Factories) -> None:
+        torch.set_num_threads(1)
+        make_env, make_policy, make_observers = factories
+        self.env = make_env()
+        self.policy = make_policy(self.env)
+        self.observers = make_observers() if make_observers else ()
 
-    threading.Thread(target=receive, daemon=True).start()
-    make_env, make_policy, make_observers = factories
-    env = build_or_leave(make_env, "evaluation worker")
-    policy = build_or_leave(lambda: make_policy(env), "evaluation worker")
-    observers = build_or_leave(make_observers, "evaluation worker") if make_observers else ()
-    while True:
-        send_or_leave(results, run_episode(env, policy, todo.get(), observers))
-
-
-class _Worker(PipedProcess):
-    def __init__(self, context: Any, factories: Factories) -> None:
-        super().__init__(context, _worker_main, (factories,), "evaluation-worker")
-        self.playing: EpisodeStart | None = None
-
-    def play(self, start: EpisodeStart) -> None:
-        self.playing = start
-        self.send(start)
+    def play(self, start: EpisodeStart) -> EpisodeResult:
+        return run_episode(self.env, self.policy, start, self.observers)
 
 
 def _report_to_stderr(message: str) -> None:
@@ -82,78 +56,15 @@ def iter_parallel_episodes(make_env: Callable[[], gym.Env], make_policy: Callabl
     """Episodes ``0 .. n - 1`` (seeds ``seed + i``) on ``workers`` processes, yielded in order; ``report``
     hears of every worker that died and the one started in its place. ``make_observers`` (picklable) gives each
     worker its observers of every episode it plays (``evaluate.py --record`` with ``--workers``)."""
-    pool = _Pool((make_env, make_policy, make_observers), [EpisodeStart(i, seed + i, dict(options or {})) for i in range(n_episodes)],
-                 report)
+    factories = (make_env, make_policy, make_observers)
+    starts = [EpisodeStart(i, seed + i, dict(options or {})) for i in range(n_episodes)]
+    pool = LocalPool(min(workers, n_episodes), lambda slot: factories, report, player=_EvaluationPlayer,
+                     what="evaluation worker", jobs=starts[::-1], on_death=PlayAgain())
     try:
-        for _ in range(min(workers, n_episodes)):
-            pool.start_worker()
+        finished: dict[int, EpisodeResult] = {}
         for i in range(n_episodes):
-            while i not in pool.finished:
-                pool.collect()
-            yield pool.finished.pop(i)
+            while i not in finished:
+                finished.update((r.episode, r) for r in pool.poll(None))
+            yield finished.pop(i)
     finally:
         pool.close()
-
-
-class _Pool:
-    """The evaluation's workers and the episodes not yet played (``todo``, next one last)."""
-
-    def __init__(self, factories: Factories, starts: list[EpisodeStart], report: Callable[[str], None]) -> None:
-        self.context = mp.get_context("spawn")
-        self.factories = factories
-        self.todo = starts[::-1]
-        self.finished: dict[int, EpisodeResult] = {}
-        self.deaths = [0] * len(starts)
-        self.workers: list[_Worker] = []
-        self.report = report
-
-    def start_worker(self) -> _Worker:
-        w = _Worker(self.context, self.factories)
-        self.workers.append(w)
-        w.play(self.todo.pop())
-        return w
-
-    def collect(self) -> None:
-        """Wait for the next finished episodes; give the idle workers the next ones; replace the dead."""
-        by_conn = {w.from_child: w for w in self.workers}
-        by_sentinel = {w.process.sentinel: w for w in self.workers}
-        ready = wait([*by_conn, *by_sentinel])
-        for w in dict.fromkeys(by_conn[x] if x in by_conn else by_sentinel[x] for x in ready):
-            if self._drain(w) or not w.process.is_alive():
-                self._replace(w)
-            elif w.playing is None and self.todo:
-                w.play(self.todo.pop())
-
-    def _drain(self, w: _Worker) -> bool:
-        """Take every result ``w`` has sent; True when its pipe is closed (it died)."""
-        while w.from_child.poll():
-            try:
-                result = w.from_child.recv()
-            except (EOFError, OSError):
-                return True
-            self.finished[result.episode] = result
-            w.playing = None
-        return False
-
-    def _replace(self, w: _Worker) -> None:
-        code, lost = w.exit_code(), w.playing
-        w.end()
-        self.workers.remove(w)
-        message = f"evaluation worker pid {w.process.pid} died (exit code {code}) "
-        if lost is None:
-            message += "idle"
-        else:
-            self.deaths[lost.episode] += 1
-            if self.deaths[lost.episode] >= MAX_DEATHS:
-                raise WorkerFailure(f"evaluation episode {lost.episode} (seed {lost.seed}) ended its worker "
-                                    f"process {MAX_DEATHS} times (last exit code {code})")
-            self.todo.append(lost)
-            message += f"playing episode {lost.episode} (seed {lost.seed}), which is played again"
-        if self.todo:
-            message += f"; started worker pid {self.start_worker().process.pid} in its place"
-        self.report(message)
-
-    def close(self) -> None:
-        for w in self.workers:
-            w.end()
-        self.workers = []

@@ -17,18 +17,17 @@ import os
 import re
 import socket
 from collections.abc import Callable
-from pathlib import Path
 from typing import Any
 
 from redcrl_jsbsim.agent.config import AgentConfig
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.episodes.rollout import EpisodeResult
 from redcrl_jsbsim.episodes.validators import InProcessValidator, ValidationJob, Validator, play_job
-from redcrl_jsbsim.episodes.workers import EpisodeData, RolloutWorker, WorkerSpec, WorkerState, count_failed_start
+from redcrl_jsbsim.episodes.deaths import Deaths, rollout_failure
+from redcrl_jsbsim.episodes.pool import import_path
+from redcrl_jsbsim.episodes.workers import EpisodeData, RolloutWorker, WorkerSpec, WorkerState
 
 ADDRESS = re.compile(r"^(auto|(ray://)?[A-Za-z0-9_.\-]+:\d{1,5})$")
-PACKAGE_PARENT = str(Path(__file__).resolve().parents[2])
-"""First on the actors' PYTHONPATH, so they import this checkout of the package where the path exists."""
 
 
 def _ray() -> Any:
@@ -71,7 +70,7 @@ def connect(address: str | None = None, num_cpus: int | None = None) -> bool:
     try:  # the actors import this package first from where it is here (a checkout), else as installed there
         ray.init(address=address, num_cpus=(num_cpus or os.cpu_count()) if local else None,
                  include_dashboard=False, logging_level=logging.WARNING, log_to_driver=False,
-                 runtime_env={"env_vars": {"PYTHONPATH": f"{PACKAGE_PARENT}{os.pathsep}${{PYTHONPATH}}"}})
+                 runtime_env={"env_vars": {"PYTHONPATH": import_path("${PYTHONPATH}")}})
     except (ConnectionError, ValueError, RuntimeError, TimeoutError) as exc:
         raise ConfigError(None, "--ray-address", f"a reachable Ray cluster ({type(exc).__name__}: {exc})") from None
     return True
@@ -109,7 +108,7 @@ class _Actor:
 
 
 class RayPool:
-    """N Ray actors, one CPU each; same contract as episodes.process_pool.ProcessPool.
+    """N Ray actors, one CPU each; the same interface as episodes.pool.LocalPool.
 
     Each actor has ``DEPTH`` calls in flight, so it starts its next episode the moment one ends instead of
     waiting for the driver to collect the result and call again (the local processes likewise play on while
@@ -130,7 +129,7 @@ class RayPool:
         self._generation: list[int] = []
         """How many times each slot's actor was replaced: calls of a replaced actor are dropped, not re-reported."""
         self._stale: list[bool] = []
-        self._failed_starts = [0] * n
+        self._deaths = Deaths()
         self._calls: dict[Any, tuple[int, int]] = {}
         """In-flight play() call -> (slot, generation)."""
         try:
@@ -181,7 +180,7 @@ class RayPool:
                     self._replace(slot, exc)
                 continue
             out.append(episode)
-            self._failed_starts[slot] = 0
+            self._deaths.finished(slot)
             if generation == self._generation[slot]:
                 self._fill(slot)
         return out
@@ -190,7 +189,7 @@ class RayPool:
         self._ray.kill(self._actors[slot], no_restart=True)
         old = self._pids[slot]
         while True:  # a new actor; one that dies before its first episode counts as another death
-            count_failed_start(self._failed_starts, slot, f"last: {type(exc).__name__}")
+            self._deaths.died(slot, rollout_failure(slot, f"last: {type(exc).__name__}"))
             actor = self._actor_class.remote(self._make_spec(slot))
             try:
                 self._pids[slot] = self._ray.get(actor.pid.remote())

@@ -3,7 +3,7 @@
 Per-step messages between processes cost more than the physics (Gymnasium's AsyncVectorEnv with 2 workers ran
 at 0.64 x one env), so a worker plays a whole episode with the last weights it was sent and hands over the
 episode's arrays (:class:`EpisodeData`). The same :class:`RolloutWorker` runs in a local process
-(:mod:`~redcrl_jsbsim.episodes.process_pool`) or as a Ray actor (:mod:`~redcrl_jsbsim.episodes.ray_pool`).
+(:mod:`~redcrl_jsbsim.episodes.pool`) or as a Ray actor (:mod:`~redcrl_jsbsim.episodes.ray_pool`).
 
 Seeds: worker start ``n`` of a run with seed ``s`` (every start, replacements included, gets the next ``n``)
 draws its noise stream and the env seed of its ``k``-th episode from ``SeedSequence(s, spawn_key=(2, n[, k]))``,
@@ -20,22 +20,8 @@ import torch
 
 from redcrl_jsbsim.agent.agent import Agent
 from redcrl_jsbsim.agent.config import AgentConfig, apply_overrides
-from redcrl_jsbsim.errors import WorkerFailure
 from redcrl_jsbsim.episodes.rollout import EpisodeObserver, EpisodeResult, EpisodeStart, env_for, run_episode
 from redcrl_jsbsim.episodes.seeding import worker_episode_seed, worker_seeds
-
-MAX_FAILED_STARTS = 3
-"""Deaths in a row of one worker slot without a finished episode before a pool gives up."""
-
-
-def count_failed_start(failed_starts: list[int], slot: int, last: str) -> None:
-    """Book a death of ``slot``'s worker (both pools; reset the count when the slot finishes an episode):
-    :class:`~redcrl_jsbsim.errors.WorkerFailure` at the :data:`MAX_FAILED_STARTS`-th in a row."""
-    failed_starts[slot] += 1
-    if failed_starts[slot] >= MAX_FAILED_STARTS:
-        raise WorkerFailure(f"rollout worker {slot} died {MAX_FAILED_STARTS} times in a row before finishing an "
-                            f"episode ({last})")
-
 
 class WorkerSpec(NamedTuple):
     """Everything a worker is built from (plain types: it crosses process and machine boundaries)."""

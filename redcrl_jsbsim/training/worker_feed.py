@@ -33,7 +33,7 @@ IDLE_WAIT_S = 0.05
 
 
 class WorkerPool(Protocol):
-    """Local processes (episodes.process_pool) or Ray actors (episodes.ray_pool)."""
+    """Local processes (episodes.pool.LocalPool) or Ray actors (episodes.ray_pool.RayPool)."""
 
     def publish(self, state: WorkerState) -> None: ...
 
