@@ -7,18 +7,22 @@ from __future__ import annotations
 import argparse
 import contextlib
 import functools
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, ContextManager
+from typing import ContextManager, NamedTuple
 
 from tqdm import tqdm
 
 from redcrl_jsbsim.cli import non_negative_int, positive_int
 from redcrl_jsbsim.errors import ConfigError
+from redcrl_jsbsim.agent.config import AgentConfig
+from redcrl_jsbsim.episodes import ray_pool
+from redcrl_jsbsim.episodes.pool import LocalPool
 from redcrl_jsbsim.episodes.rollout import EpisodeObserver
 from redcrl_jsbsim.training.run_dir import RunDir
 from redcrl_jsbsim.training.training import Trainer
 from redcrl_jsbsim.episodes.validators import Validator, local_validator
-from redcrl_jsbsim.training.worker_feed import WorkerFeed
+from redcrl_jsbsim.training.worker_feed import PoolFactory, WorkerFeed
 
 RECORDINGS_DIR = "episodes"
 """Where ``--record-every`` puts the training episodes inside the run directory."""
@@ -39,7 +43,7 @@ def add_worker_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--workers", type=non_negative_int, default=0, metavar="N",
                         help="rollout workers playing whole episodes while the learner trains (default: 0 = in "
                              "this process, bit for bit reproducible); weights go out every sync_every updates")
-    parser.add_argument("--backend", choices=("process", "ray"), default="process",
+    parser.add_argument("--backend", choices=tuple(BACKENDS), default="process",
                         help="where the workers run: local processes (default) or Ray actors")
     parser.add_argument("--ray-address", metavar="ADDR",
                         help="with --backend ray: join this cluster (auto, HOST:PORT, ray://HOST:PORT) instead of "
@@ -59,14 +63,7 @@ def check_rollout_arguments(args: argparse.Namespace) -> None:
 
 def check_worker_arguments(args: argparse.Namespace) -> None:
     """ConfigError for a bad --workers / --backend / --ray-address combination (the address's form only)."""
-    if args.backend == "ray":
-        from redcrl_jsbsim.episodes import ray_pool
-
-        if not args.workers:
-            raise ConfigError(None, "--workers", "at least 1 with --backend ray")
-        ray_pool.check_address(args.ray_address)
-    elif args.ray_address is not None:
-        raise ConfigError(None, "--ray-address", "given with --backend ray only")
+    BACKENDS[args.backend].check(args)
 
 
 def attach_observers(trainer: Trainer, run_dir: RunDir, args: argparse.Namespace) -> None:
@@ -87,11 +84,7 @@ def attach_observers(trainer: Trainer, run_dir: RunDir, args: argparse.Namespace
 def backend_session(args: argparse.Namespace) -> ContextManager[object]:
     """The Ray session of ``--backend ray``, joined (or started) now: an unreachable address is a ConfigError
     before anything is written; leaving the context shuts down what was started here."""
-    if args.backend != "ray":
-        return contextlib.nullcontext()
-    from redcrl_jsbsim.episodes import ray_pool
-
-    return ray_pool.session(args.ray_address)
+    return BACKENDS[args.backend].session(args)
 
 
 def worker_recorders(directory: str, every: int, start: int) -> list[EpisodeObserver]:
@@ -107,15 +100,7 @@ def open_feed(trainer: Trainer, run_dir: RunDir, args: argparse.Namespace) -> Co
         return contextlib.nullcontext()
     observers = None if args.record_every is None else functools.partial(
         worker_recorders, str(run_dir.path / RECORDINGS_DIR), args.record_every)
-    if args.backend == "ray":
-        from redcrl_jsbsim.episodes.ray_pool import RayPool
-
-        pool: Any = functools.partial(RayPool, address=args.ray_address)
-    else:
-        from redcrl_jsbsim.episodes.pool import LocalPool
-
-        pool = LocalPool
-    return WorkerFeed(trainer, args.workers, pool, observers=observers)
+    return WorkerFeed(trainer, args.workers, BACKENDS[args.backend].pool(args), observers=observers)
 
 
 def open_validator(trainer: Trainer, args: argparse.Namespace) -> Validator | None:
@@ -123,8 +108,33 @@ def open_validator(trainer: Trainer, args: argparse.Namespace) -> Validator | No
     machine's spare cores; the learner's process where nothing is spare (None: validation is off)."""
     if not trainer.config.validate_every:
         return None
-    if args.backend == "ray":
-        from redcrl_jsbsim.episodes.ray_pool import ray_validator
+    return BACKENDS[args.backend].validator(trainer.config, args.workers)
 
-        return ray_validator(trainer.config, args.workers)
-    return local_validator(trainer.config, args.workers, tqdm.write)
+
+def _check_local(args: argparse.Namespace) -> None:
+    if args.ray_address is not None:
+        raise ConfigError(None, "--ray-address", "given with --backend ray only")
+
+
+def _check_ray(args: argparse.Namespace) -> None:
+    if not args.workers:
+        raise ConfigError(None, "--workers", "at least 1 with --backend ray")
+    ray_pool.check_address(args.ray_address)
+
+
+class Backend(NamedTuple):
+    """Where ``--backend NAME`` plays the episodes: its checks, session, pool and validator."""
+
+    check: Callable[[argparse.Namespace], None]
+    session: Callable[[argparse.Namespace], ContextManager[object]]
+    pool: Callable[[argparse.Namespace], PoolFactory]
+    validator: Callable[[AgentConfig, int], Validator]
+
+
+BACKENDS = {
+    "process": Backend(_check_local, lambda args: contextlib.nullcontext(), lambda args: LocalPool,
+                       lambda config, workers: local_validator(config, workers, tqdm.write)),
+    "ray": Backend(_check_ray, lambda args: ray_pool.session(args.ray_address),
+                   lambda args: functools.partial(ray_pool.RayPool, address=args.ray_address), ray_pool.ray_validator),
+}
+"""``--backend`` names -> backends."""
