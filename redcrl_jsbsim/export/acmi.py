@@ -217,16 +217,26 @@ def _events_by_step(events: list[EpisodeEvent]) -> dict[int, list[EpisodeEvent]]
     return grouped
 
 
+def _bookmark(uav: str, event: EpisodeEvent, text: str) -> Iterator[str]:
+    yield f"0,Event=Bookmark|{uav}|{text}"
+
+
+def _destroyed(uav: str, event: EpisodeEvent, text: str) -> Iterator[str]:
+    yield f"0,Event=Bookmark|{uav}|{object_id(threat_id(event.threat))}|{text}"
+    yield f"0,Event=Destroyed|{uav}|"
+
+
+def _message(uav: str, event: EpisodeEvent, text: str) -> Iterator[str]:
+    yield f"0,Event=Message|{uav}|{object_id(threat_id(event.threat))}|{text}"
+
+
+_EVENT_LINES = {"stage": _bookmark, "success": _bookmark, "takeover": _bookmark, "failure": _destroyed}
+"""ACMI lines per event kind; any other kind (a threat's sensing events) is a message."""
+
+
 def _event_lines(event: EpisodeEvent) -> Iterator[str]:
-    uav = object_id(UAV_ID)
     text = escape_text(event.text.replace("|", "/"))  # '|' separates the event's fields
-    if event.kind in ("stage", "success", "takeover"):
-        yield f"0,Event=Bookmark|{uav}|{text}"
-    elif event.kind == "failure":
-        yield f"0,Event=Bookmark|{uav}|{object_id(threat_id(event.threat))}|{text}"
-        yield f"0,Event=Destroyed|{uav}|"
-    else:
-        yield f"0,Event=Message|{uav}|{object_id(threat_id(event.threat))}|{text}"
+    return _EVENT_LINES.get(event.kind, _message)(object_id(UAV_ID), event, text)
 
 
 def acmi_text(recording: Recording) -> str:

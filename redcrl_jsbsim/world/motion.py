@@ -79,7 +79,7 @@ class Route(_Kinematics):
     __slots__ = ("points", "at_end", "_target", "_step")
 
     def __init__(self, points: Sequence[tuple[float, float]], speed: float, at_end: str) -> None:
-        if at_end not in ("stop", "loop", "reverse"):
+        if at_end not in _AT_END:
             raise ValueError(f"at_end must be stop, loop or reverse, got {at_end!r}")
         self.points = [(float(e), float(n)) for e, n in points]
         self.at_end = at_end
@@ -107,14 +107,20 @@ class Route(_Kinematics):
         nxt = self._target + self._step
         if 0 <= nxt <= last:
             self._target = nxt
-        elif self.at_end == "loop":
-            self._target = 0
-        elif self.at_end == "reverse":
-            self._step = -self._step
-            self._target += self._step
-        else:
-            return False
+            return True
+        return _AT_END[self.at_end](self)
+
+    def _loop_to_start(self) -> bool:
+        self._target = 0
         return True
+
+    def _turn_back(self) -> bool:
+        self._step = -self._step
+        self._target += self._step
+        return True
+
+    def _route_ended(self) -> bool:
+        return False
 
     def advance(self, dt: float) -> None:
         if not self.moving:
@@ -134,6 +140,10 @@ class Route(_Kinematics):
                 self._stop()
                 return
             self._aim()
+
+
+_AT_END = {"stop": Route._route_ended, "loop": Route._loop_to_start, "reverse": Route._turn_back}
+"""What a route does at its last point, by the scenario's ``at_end``."""
 
 
 class RandomHeading(_Kinematics):
