@@ -145,7 +145,8 @@ class OperatorEdits:
         if self._state is None or self._world is None:
             raise RuntimeError("edit() before reset()")
         ue, un = self._frame.to_enu(self._state.lat_deg, self._state.lon_deg)
-        check_edit(edit, Bounds(self._termination.half_e, self._termination.half_n, ue, un))
+        half_e, half_n = (size / 2 for size in self._scenario.zone.size_m)
+        check_edit(edit, Bounds(half_e, half_n, ue, un))
         self._pending.append(edit)
 
     def _apply_edits(self) -> None:
