@@ -40,10 +40,10 @@ def build_parser(prog: str | None = None) -> argparse.ArgumentParser:
                              "udpin:HOST:PORT or tcpin:HOST:PORT")
     add_tacview_arguments(parser)
     parser.add_argument("--speed", type=float, default=1.0,
-                        help="MAVLink / live Tacview replay speed, x real time (default: 1)")
+                        help="MAVLink / live Tacview playback speed, x real time (default: 1)")
     parser.add_argument("--verify", action="store_true",
                         help="re-simulate from seed and actions and report the largest deviation (must be 0)")
-    parser.add_argument("--no-progress", action="store_true", help="hide the progress bar of a MAVLink replay")
+    parser.add_argument("--no-progress", action="store_true", help="hide the progress bar of a MAVLink playback")
     return add_version(parser)
 
 
@@ -57,7 +57,7 @@ def check_arguments(args: argparse.Namespace) -> None:
         check_output_file(args.plot, "--plot", (".png",))
     live = args.mavlink is not None or args.tacview_live is not None
     if not live and args.speed != 1.0:
-        raise ConfigError("--speed", None, "--mavlink or --tacview-live as well (the speed paces a live replay)")
+        raise ConfigError("--speed", None, "--mavlink or --tacview-live as well (the speed paces a live playback)")
     check_tacview_arguments(args)
     if live:
         from redcrl_jsbsim.export.pacer import check_speed

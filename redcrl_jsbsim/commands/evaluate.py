@@ -29,6 +29,7 @@ from redcrl_jsbsim.agent.agent import Agent, resolve_device, set_cpu_threads
 from redcrl_jsbsim.atomic import write_atomically
 from redcrl_jsbsim.cli import add_version, non_negative_int, positive_float, positive_int, process_entry, seed
 from redcrl_jsbsim.commands.live_options import add_tacview_arguments, check_tacview_arguments, open_tacview
+from redcrl_jsbsim.env import contract
 from redcrl_jsbsim.errors import ConfigError, WorkerFailure
 from redcrl_jsbsim.guidance import RandomPolicy, ScriptedGuidance
 from redcrl_jsbsim.paths import RUNS_DIR
@@ -99,7 +100,7 @@ def reset_options(args: argparse.Namespace) -> dict[str, Any]:
     if args.n_threats is not None:
         options["n_threats"] = args.n_threats
     if args.r_det_m is not None:
-        options["r_det_m"] = args.r_det_m
+        options[contract.R_DET] = args.r_det_m
     return options
 
 
@@ -156,8 +157,8 @@ def make_observers(args: argparse.Namespace, env: gym.Env) -> list[EpisodeObserv
 
 
 def describe(args: argparse.Namespace, env: gym.Env) -> str:
-    sc = env.unwrapped.scenario
-    return (f"policy {args.policy} on {sc.name} ({sc.source}), aircraft {env.unwrapped.flight.spec.name}, "
+    env_of = contract.adapter_for(env)
+    return (f"policy {args.policy} on {env_of.name} ({env_of.source}), aircraft {env_of.aircraft}, "
             f"{args.episodes} episodes, seeds {args.seed}..{args.seed + args.episodes - 1}")
 
 

@@ -77,6 +77,8 @@ class EnvAdapter:
         """The scenario's name (a plain env: its Gymnasium id)."""
         self.source: Path | None = None
         """The scenario file (None: none)."""
+        self.aircraft: str | None = None
+        """The aircraft's name (None: a plain env)."""
         self.decision_period_s = math.nan
         """Simulated seconds per step (NaN: unknown)."""
         self.reward_gamma = 1.0
@@ -106,6 +108,7 @@ class LRGDEAdapter(EnvAdapter):
         self.core: LRGDEEnv = env.unwrapped
         self.scenario = sc = self.core.scenario
         self.name, self.source, self.decision_period_s = sc.name, sc.source, sc.timing.decision_period_s
+        self.aircraft = self.core.flight.spec.name
         self.reward_gamma, self.zero_terminal_potential = sc.reward.gamma, sc.reward.zero_terminal_potential
         self.success_bonus = sc.reward.basic.success
 

@@ -7,7 +7,7 @@
 - :mod:`~redcrl_jsbsim.export.events`: sector / outcome / stage events from the env's ``info``.
 - :mod:`~redcrl_jsbsim.export.acmi`, :mod:`~redcrl_jsbsim.export.tacview_csv`: Tacview files.
 - :mod:`~redcrl_jsbsim.export.mavlink_transport`, :mod:`~redcrl_jsbsim.export.mavlink_link`,
-  :mod:`~redcrl_jsbsim.export.pacer`: the MAVLink 2 vehicle, live or replayed at a speed factor.
+  :mod:`~redcrl_jsbsim.export.pacer`: the MAVLink 2 vehicle, live or played back at a speed factor.
 - :mod:`~redcrl_jsbsim.export.plot_trajectory`: the paper's Fig. 12 style top-down plot.
 - :mod:`~redcrl_jsbsim.export.verify`: re-simulation of a recording through the real env.
 

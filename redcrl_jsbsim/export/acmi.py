@@ -53,7 +53,7 @@ def escape_text(text: str) -> str:
 
 
 def reference_time(ref_lon_deg: float) -> str:
-    """ISO UTC time of local solar noon on REFERENCE_DATE, so the replay is in daylight."""
+    """ISO UTC time of local solar noon on REFERENCE_DATE, so the playback is in daylight."""
     seconds = round((12.0 - ref_lon_deg / 15.0) * 3600.0) % 86400
     hours, rest = divmod(int(seconds), 3600)
     return f"{REFERENCE_DATE}T{hours:02d}:{rest // 60:02d}:{rest % 60:02d}Z"
@@ -69,7 +69,7 @@ def acmi_lines(recording: Recording) -> Iterator[str]:
 
 def acmi_frames(recording: Recording, writer: AcmiWriter | None = None) -> tuple[list[str], Iterator[list[str]]]:
     """(header lines, the lines of each step in turn): the file in parts, for streaming; ``writer``: a fresh
-    :class:`AcmiWriter` of the recording's reference to watch (a live replay asks it for the state)."""
+    :class:`AcmiWriter` of the recording's reference to watch (a live playback asks it for the state)."""
     h = recording.header
     writer = writer or AcmiWriter(h.ref_lat_deg, h.ref_lon_deg, h.aircraft)
     outcome = h.reason or "no outcome"

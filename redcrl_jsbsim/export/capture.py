@@ -6,7 +6,7 @@ Python objects; the threats' columns are written only when the snapshot's
 threats tuple changes (the env reuses it while no threat moves) and filled
 forward at the end. That keeps recording within a few percent of an env step
 (bench/recording.py). The live MAVLink link converts single snapshots through
-the same rows, so a replay and a live link send the same numbers.
+the same rows, so a playback and a live link send the same numbers.
 """
 
 from collections.abc import Mapping

@@ -59,7 +59,7 @@ class EventTracker:
 
     A threat moving from the front to the left sector yields two events (left
     front, entered left); the threats already in view at reset count as
-    entering at step 0, so replaying the events rebuilds the sector contents.
+    entering at step 0, so playing the events back rebuilds the sector contents.
     """
 
     def __init__(self) -> None:

@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from redcrl_jsbsim.env.contract import adapter_for
 from redcrl_jsbsim.export.operator_link import EnvOperator
 
 POLL_S = 0.02
@@ -53,17 +54,19 @@ class LiveControl:
         self.operator, self.services, self.speed = operator, tuple(services), speed
         self._clock, self._sleep = clock, sleep
         self._start = 0.0
+        self._world: Any = None
         self.steps = 0
 
     def on_reset(self, env: Any, obs: np.ndarray, info: dict[str, Any], start: Any) -> None:
         self.operator.attach(env)
+        self._world = adapter_for(env).world()
         self._start = self._clock()
 
     def on_step(self, env: Any, action: np.ndarray, obs: np.ndarray, reward: float, terminated: bool,
                 truncated: bool, info: dict[str, Any]) -> None:
         self.steps += 1
         self.operator.stepped()
-        t_s = env.unwrapped.snapshot().t_s
+        t_s = self._world.snapshot().t_s
         due = None if self.speed is None else self._start + t_s / self.speed
         while True:
             if self.operator.restart_requested:

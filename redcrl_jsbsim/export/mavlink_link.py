@@ -4,7 +4,7 @@ What a ground station gets (system id 1, component MAV_COMP_ID_AUTOPILOT1):
 
 - HEARTBEAT (MAV_TYPE_FIXED_WING, MAV_AUTOPILOT_GENERIC, armed, active) and
   SYS_STATUS once per second of simulated time, and at least once per wall
-  second (a slow replay must not look like a lost link);
+  second (a slow playback must not look like a lost link);
 - GLOBAL_POSITION_INT, ATTITUDE, VFR_HUD (true airspeed and ground speed, apart:
   they differ in wind), GPS_RAW_INT and WIND_COV (the wind at the UAV, north /
   east / down, the velocity of the air) every decision step (10 Hz of simulated
@@ -21,7 +21,7 @@ PARAM_VALUE (a few read-only parameters), the mission protocol for the target
 and the threats (:mod:`~redcrl_jsbsim.export.mavlink_mission`), and
 COMMAND_LONG / COMMAND_INT / SET_MODE with COMMAND_ACK
 (:mod:`~redcrl_jsbsim.export.mavlink_commands`). Changes go to an
-:class:`~redcrl_jsbsim.export.operator_link.EnvOperator` (none: a replay,
+:class:`~redcrl_jsbsim.export.operator_link.EnvOperator` (none: a playback,
 every change refused); who may make them is
 :mod:`~redcrl_jsbsim.export.mavlink_security`'s business. Incoming messages
 are dispatched through one table by message name. Positions are exact to the
@@ -253,7 +253,7 @@ class MavlinkLink:
 
     def operator_or_refuse(self) -> EnvOperator:
         if self.operator is None:
-            raise EditRefused("read-only link (replay)")
+            raise EditRefused("read-only link (playback)")
         return self.operator
 
     def mode_name(self) -> str:

@@ -162,7 +162,7 @@ class MissionProtocol:
 
     def _apply(self, msg, change: Callable[[], None], note: str = "target moved") -> None:
         if self._link.operator is None:
-            self._refuse(msg, self._m.MAV_MISSION_DENIED, "read-only link (replay)")
+            self._refuse(msg, self._m.MAV_MISSION_DENIED, "read-only link (playback)")
             return
         try:
             change()

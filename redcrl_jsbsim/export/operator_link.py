@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 from typing import Any, NamedTuple
 
+from redcrl_jsbsim.env.contract import adapter_for
 from redcrl_jsbsim.env.operator import EditRefused, MoveTarget, SetThreats, ThreatSpec
 from redcrl_jsbsim.world import LocalFrame
 
@@ -61,7 +62,7 @@ class EnvOperator:
 
     def attach(self, env: Any) -> None:
         """Act on ``env``'s current episode (called at every reset)."""
-        core = env.unwrapped
+        core = adapter_for(env).world()
         snapshot = core.snapshot()
         self._env, self._frame = core, LocalFrame(snapshot.ref_lat_deg, snapshot.ref_lon_deg)
         threats = core.scenario.threats

@@ -1,4 +1,4 @@
-"""Replay a recording over MAVLink and / or to live Tacview viewers at real time times a speed factor."""
+"""Play a recording back over MAVLink and / or to live Tacview viewers at real time times a speed factor."""
 
 from __future__ import annotations
 
@@ -21,7 +21,7 @@ POLL_S = 0.05
 
 def check_speed(speed: float) -> float:
     if not (isinstance(speed, (int, float)) and math.isfinite(speed) and speed > 0):
-        raise ConfigError("--speed", None, f"a positive, finite replay speed factor (1 = real time); got {speed!r}")
+        raise ConfigError("--speed", None, f"a positive, finite playback speed factor (1 = real time); got {speed!r}")
     return float(speed)
 
 
@@ -53,7 +53,7 @@ def play_recording(
     t = recording["t_s"]
     start = clock()
     where = link.endpoint if link is not None else "Tacview"
-    steps = tqdm(range(recording.n_steps), desc=f"live replay x{speed:g} -> {where}",
+    steps = tqdm(range(recording.n_steps), desc=f"live playback x{speed:g} -> {where}",
                  unit="step", disable=not show_progress)
     for i in steps:
         due = start + (t[i] - t[0]) / speed

@@ -1,4 +1,4 @@
-"""Versions of the software that produced a recording, so a replay can say what made it."""
+"""Versions of the software that produced a recording, so a playback can say what made it."""
 
 from __future__ import annotations
 

@@ -13,6 +13,7 @@ from typing import NamedTuple
 import numpy as np
 
 from redcrl_jsbsim import ENV_ID
+from redcrl_jsbsim.env.contract import adapter_for
 from redcrl_jsbsim.env.make import env_for
 from redcrl_jsbsim.env.operator import edit_from_json
 from redcrl_jsbsim.errors import ConfigError
@@ -28,21 +29,21 @@ class Deviation(NamedTuple):
     step: int  #: row of the largest difference (-1 if none)
     first_step: int  #: first row where any column differs (-1 if none)
     steps_recorded: int
-    steps_replayed: int
+    steps_resimulated: int
     fields: dict[str, float]
     events_equal: bool
     outcome_equal: bool
 
     @property
     def exact(self) -> bool:
-        return (self.max_abs == 0.0 and self.steps_recorded == self.steps_replayed
+        return (self.max_abs == 0.0 and self.steps_recorded == self.steps_resimulated
                 and self.events_equal and self.outcome_equal)
 
     def describe(self) -> str:
         where = f" ({self.field} at step {self.step}, first difference at step {self.first_step})" \
             if self.max_abs > 0 else ""
-        length = "" if self.steps_replayed == self.steps_recorded else \
-            f", but the re-simulation ran {self.steps_replayed} steps"
+        length = "" if self.steps_resimulated == self.steps_recorded else \
+            f", but the re-simulation ran {self.steps_resimulated} steps"
         return (f"verify: largest deviation {self.max_abs:.6g}{where} over {self.steps_recorded} steps{length}; "
                 f"events {'identical' if self.events_equal else 'DIFFER'}, "
                 f"outcome {'identical' if self.outcome_equal else 'DIFFERS'}")
@@ -57,7 +58,7 @@ def resimulate(recording: Recording, source: str = "episode") -> Recording:
     scenario = validate_scenario(h.scenario.resolved, f"{source}: header.scenario.resolved")
     env = env_for(scenario, aircraft=h.aircraft)
     try:
-        capture = EpisodeCapture()
+        capture, world = EpisodeCapture(), adapter_for(env).world()
         options = {key: value for key, value in h.options.items() if key not in ("scenario", "aircraft")}
         _, info = env.reset(seed=h.seed, options=options)
         capture.begin(env, info, h.seed, h.episode_index, h.options, ENV_ID, h.stage)
@@ -66,7 +67,7 @@ def resimulate(recording: Recording, source: str = "episode") -> Recording:
             edits.setdefault(item["step"], []).append(edit_from_json(item))
         for i, action in enumerate(recording["actions"]):
             for edit in edits.get(i, ()):
-                env.unwrapped.edit(edit)
+                world.edit(edit)
             _, reward, terminated, truncated, info = env.step(action)
             capture.add(env, action, reward, info)
             if terminated or truncated:
@@ -76,12 +77,12 @@ def resimulate(recording: Recording, source: str = "episode") -> Recording:
         env.close()
 
 
-def compare(recorded: Recording, replayed: Recording) -> Deviation:
+def compare(recorded: Recording, resimulated: Recording) -> Deviation:
     """Compare every recorded column on the rows both have (NaN equals NaN, NaN against a number is inf)."""
-    n = min(recorded.n_steps, replayed.n_steps)
+    n = min(recorded.n_steps, resimulated.n_steps)
     fields: dict[str, float] = {}
     worst, worst_field, worst_step, first = 0.0, "", -1, -1
-    theirs = replayed.columns()
+    theirs = resimulated.columns()
     for name, mine in recorded.columns().items():
         per_step = name not in RADII_FIELDS  # the radii are per threat, fixed for the episode
         a = (mine[:n] if per_step else mine).astype(np.float64)
@@ -100,6 +101,6 @@ def compare(recorded: Recording, replayed: Recording) -> Deviation:
         if differing.size and (first < 0 or differing[0] < first):
             first = int(differing[0])
     same_outcome = (recorded.header.reason, recorded.header.threat_index) == (
-        replayed.header.reason, replayed.header.threat_index)
-    return Deviation(worst, worst_field, worst_step, first, recorded.n_steps, replayed.n_steps, fields,
-                     recorded.events == replayed.events, same_outcome)
+        resimulated.header.reason, resimulated.header.threat_index)
+    return Deviation(worst, worst_field, worst_step, first, recorded.n_steps, resimulated.n_steps, fields,
+                     recorded.events == resimulated.events, same_outcome)
