@@ -69,8 +69,8 @@ def test_without_flags_it_describes_the_episode(episodes, capsys):
     (["--acmi", "OUT/ep.acmi"], "error: OUT/ep.acmi: --acmi: a file name ending in .txt.acmi or .zip.acmi"),
     (["--plot", "OUT/ep.jpg"], "error: OUT/ep.jpg: --plot: a file name ending in .png"),
     (["--mavlink", "udp:127.0.0.1:14550"], "error: --mavlink: kind: one of udpout, udpin, tcpin"),
-    (["--mavlink", "udpout:127.0.0.1:14550", "--speed", "0"], "error: --speed: a positive, finite replay speed"),
-    (["--mavlink", "udpout:127.0.0.1:14550", "--speed", "nan"], "error: --speed: a positive, finite replay speed"),
+    (["--mavlink", "udpout:127.0.0.1:14550", "--speed", "0"], "error: --speed: a positive, finite playback speed"),
+    (["--mavlink", "udpout:127.0.0.1:14550", "--speed", "nan"], "error: --speed: a positive, finite playback speed"),
     (["--speed", "4"], "error: --speed: --mavlink or --tacview-live as well"),
 ])
 def test_bad_arguments_fail_before_any_output(episodes, tmp_path, capsys, extra, message):
