@@ -4,6 +4,7 @@ and shut down after it (the Ctrl-C test's sweep process starts its own)."""
 from __future__ import annotations
 
 import contextlib
+import functools
 import os
 import signal
 import socket
@@ -55,20 +56,46 @@ def test_training_on_ray_actors_finishes_episodes_and_writes_a_checkpoint(local_
     assert ray.is_initialized()  # a session it joined is left to its owner
 
 
-def test_validation_on_ray_tasks_gives_the_in_process_results(local_ray) -> None:
-    """A validation split over two Ray tasks gives, episode by episode, what one process gives."""
-    from redcrl_jsbsim.episodes.validators import play_job, validation_job
+def test_validation_on_ray_actors_gives_the_in_process_results(local_ray) -> None:
+    """A validation on two Ray actors (the Ray pool's jobs) gives, episode by episode, what one process gives."""
+    from redcrl_jsbsim.episodes.validators import InProcessValidator, PoolValidator, validation_job
 
     trainer = Trainer(make_config("td3", {**SMALL, "validation_episodes": 5}), TINY, seed=4, device=torch.device("cpu"))
     job = validation_job(trainer.config, trainer.scenario, trainer.agent.state_dict())
     trainer.close()
-    validator = ray_pool.RayValidator(2)
-    validator.start(job)
     strip = lambda results: [r._replace(act_time_s=0.0) for r in results]  # noqa: E731 (act time is wall time)
-    on_ray = strip(validator.result())
-    validator.close()
-    assert [r.seed for r in on_ray] == list(range(3000, 3005))
-    assert on_ray == strip(play_job(job))
+    played = []
+    for validator in (PoolValidator(2, print, ray_pool.RayPool, ("Ray actor", "Ray actors")), InProcessValidator()):
+        validator.start(job)
+        played.append(strip(validator.result()))
+        validator.close()
+    assert [r.seed for r in played[0]] == list(range(3000, 3005))
+    assert played[0] == played[1]
+
+
+def test_a_killed_ray_evaluation_actor_is_replaced_and_its_episode_played_again(local_ray) -> None:
+    from redcrl_jsbsim.episodes import iter_episodes
+    from redcrl_jsbsim.episodes.parallel_eval import iter_parallel_episodes
+    from redcrl_jsbsim.episodes.rollout import env_for
+    from redcrl_jsbsim.guidance import ScriptedGuidance
+
+    env = env_for(TINY)
+    try:
+        serial = list(iter_episodes(env, ScriptedGuidance.for_env(env), 6, 9, {"n_threats": 2}, (), False))
+    finally:
+        env.close()
+    pools, messages = [], []
+    make_pool = lambda *args, **kwargs: pools.append(ray_pool.RayPool(*args, **kwargs)) or pools[-1]  # noqa: E731
+    episodes = iter_parallel_episodes(functools.partial(env_for, TINY), ScriptedGuidance.for_env, 6, 9,
+                                      {"n_threats": 2}, 2, messages.append, make_pool=make_pool)
+    played = [next(episodes)]
+    victim = pools[0].pids()[0]  # playing an episode, or done with it and given the next
+    os.kill(victim, signal.SIGKILL)
+    played += episodes
+    strip = lambda results: [r._replace(act_time_s=0.0) for r in results]  # noqa: E731 (act time is wall time)
+    assert strip(played) == strip(serial)
+    assert len(messages) == 1 and f"pid {victim} died (" in messages[0], messages
+    assert "which is played again; started worker pid" in messages[0]
 
 
 def test_train_on_ray_validates_in_process_without_a_spare_cpu(local_ray, tmp_path: Path,

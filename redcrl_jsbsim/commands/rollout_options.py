@@ -108,7 +108,7 @@ def open_validator(trainer: Trainer, args: argparse.Namespace) -> Validator | No
     machine's spare cores; the learner's process where nothing is spare (None: validation is off)."""
     if not trainer.config.validate_every:
         return None
-    return BACKENDS[args.backend].validator(trainer.config, args.workers)
+    return BACKENDS[args.backend].validator(trainer.config, args.workers, tqdm.write)
 
 
 def _check_local(args: argparse.Namespace) -> None:
@@ -128,12 +128,11 @@ class Backend(NamedTuple):
     check: Callable[[argparse.Namespace], None]
     session: Callable[[argparse.Namespace], ContextManager[object]]
     pool: Callable[[argparse.Namespace], PoolFactory]
-    validator: Callable[[AgentConfig, int], Validator]
+    validator: Callable[[AgentConfig, int, Callable[[str], None]], Validator]
 
 
 BACKENDS = {
-    "process": Backend(_check_local, lambda args: contextlib.nullcontext(), lambda args: LocalPool,
-                       lambda config, workers: local_validator(config, workers, tqdm.write)),
+    "process": Backend(_check_local, lambda args: contextlib.nullcontext(), lambda args: LocalPool, local_validator),
     "ray": Backend(_check_ray, lambda args: ray_pool.session(args.ray_address),
                    lambda args: functools.partial(ray_pool.RayPool, address=args.ray_address), ray_pool.ray_validator),
 }

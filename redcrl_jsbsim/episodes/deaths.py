@@ -1,5 +1,6 @@
-"""What a pool does when a worker dies: one rule (:class:`Deaths`, shared with the Ray pool), two behaviours
-chosen by the caller as ``on_death``: :class:`NewWorker` (training) and :class:`PlayAgain` (evaluation)."""
+"""What a pool does when a worker dies: one rule (:class:`Deaths`, shared with the Ray pool), behaviours chosen
+by the caller as ``on_death``: :class:`NewWorker` (local training), :class:`PlayAgain` (evaluation, local or
+Ray). ``died(pool, worker, cause)`` hears what ended the worker (``exit code 9``, ``ActorDiedError``)."""
 
 from __future__ import annotations
 
@@ -45,10 +46,10 @@ class NewWorker:
     def finished(self, worker: Any) -> None:
         self._deaths.finished(worker.slot)
 
-    def died(self, pool: Any, worker: Any, code: int | None) -> None:
-        self._deaths.died(worker.slot, rollout_failure(worker.slot, f"last exit code {code}"))
+    def died(self, pool: Any, worker: Any, cause: str) -> None:
+        self._deaths.died(worker.slot, rollout_failure(worker.slot, f"last {cause}"))
         replacement = pool.restart(worker)
-        pool.report(f"rollout worker {worker.slot} (pid {worker.pid}) died (exit code {code}); its unfinished "
+        pool.report(f"rollout worker {worker.slot} (pid {worker.pid}) died ({cause}); its unfinished "
                     f"episode is lost; started worker pid {replacement.pid} in its place")
 
 
@@ -62,14 +63,14 @@ class PlayAgain:
     def finished(self, worker: Any) -> None:
         """Each episode is played once."""
 
-    def died(self, pool: Any, worker: Any, code: int | None) -> None:
+    def died(self, pool: Any, worker: Any, cause: str) -> None:
         lost = worker.job
-        message = f"evaluation worker pid {worker.pid} died (exit code {code}) "
+        message = f"evaluation worker pid {worker.pid} died ({cause}) "
         if lost is None:
             message += "idle"
         else:
             self._deaths.died(lost.episode, f"evaluation episode {lost.episode} (seed {lost.seed}) ended its "
-                                            f"worker process {MAX_DEATHS} times (last exit code {code})")
+                                            f"worker process {MAX_DEATHS} times (last {cause})")
             pool.jobs.append(lost)
             message += f"playing episode {lost.episode} (seed {lost.seed}), which is played again"
         if pool.jobs:

@@ -10,7 +10,8 @@ A worker that dies (killed, out of memory, a crash in native code) is reported a
 is played again from its seed by the replacement, so the results are still those of the serial evaluation.
 An episode whose worker dies :data:`~redcrl_jsbsim.episodes.deaths.MAX_DEATHS` times raises
 :class:`~redcrl_jsbsim.errors.WorkerFailure`. The workers are a :class:`~redcrl_jsbsim.episodes.pool.LocalPool`
-with :class:`~redcrl_jsbsim.episodes.deaths.PlayAgain`: none outlives the evaluation or the process that started it.
+with :class:`~redcrl_jsbsim.episodes.deaths.PlayAgain` (or Ray actors, the same rule): none outlives the
+evaluation or the process that started it.
 """
 
 from __future__ import annotations
@@ -52,13 +53,15 @@ def _report_to_stderr(message: str) -> None:
 def iter_parallel_episodes(make_env: Callable[[], gym.Env], make_policy: Callable[[gym.Env], Policy],
                            n_episodes: int, seed: int, options: dict[str, Any] | None, workers: int,
                            report: Callable[[str], None] = _report_to_stderr,
-                           make_observers: ObserverFactory | None = None) -> Iterator[EpisodeResult]:
+                           make_observers: ObserverFactory | None = None,
+                           make_pool: Callable[..., Any] = LocalPool) -> Iterator[EpisodeResult]:
     """Episodes ``0 .. n - 1`` (seeds ``seed + i``) on ``workers`` processes, yielded in order; ``report``
     hears of every worker that died and the one started in its place. ``make_observers`` (picklable) gives each
-    worker its observers of every episode it plays (``evaluate.py --record`` with ``--workers``)."""
+    worker its observers of every episode it plays (``evaluate.py --record`` with ``--workers``). ``make_pool``:
+    the local pool, or one with its interface (episodes.ray_pool.RayPool: Ray actors)."""
     factories = (make_env, make_policy, make_observers)
     starts = [EpisodeStart(i, seed + i, dict(options or {})) for i in range(n_episodes)]
-    pool = LocalPool(min(workers, n_episodes), lambda slot: factories, report, player=_EvaluationPlayer,
+    pool = make_pool(min(workers, n_episodes), lambda slot: factories, report, player=_EvaluationPlayer,
                      what="evaluation worker", jobs=starts[::-1], on_death=PlayAgain())
     try:
         finished: dict[int, EpisodeResult] = {}

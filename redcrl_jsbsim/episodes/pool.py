@@ -180,7 +180,7 @@ class LocalPool:
         for w in dict.fromkeys(dead):
             code = w.exit_code()
             w.end()
-            self._on_death.died(self, w, code)
+            self._on_death.died(self, w, f"exit code {code}")
         for w in self._workers:
             if w.job is None and self.jobs:
                 self._give(w)

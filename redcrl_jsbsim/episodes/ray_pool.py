@@ -1,12 +1,10 @@
-"""Rollout workers as Ray actors, for more cores than one machine has (``--backend ray [--ray-address ADDR]``).
+"""Workers as Ray actors, for more cores than one machine has (``--backend ray [--ray-address ADDR]``).
 
-Validations of such a run (:func:`ray_validator`) are Ray tasks of one CPU each, every one playing a slice of
-the validation's seeds with :func:`~redcrl_jsbsim.episodes.validators.play_job`.
-
-The actors are the same :class:`~redcrl_jsbsim.episodes.workers.RolloutWorker` the local processes run: each
-call plays one whole episode and returns it. Without an address a local Ray is started on demand with this
-machine's cores (and shut down at the end); with one, the driver joins that cluster, whose nodes need this
-package installed. Ray is an optional extra: ``pip install -e '.[ray]'``.
+:class:`RayPool` runs what a local pool runs: training's :class:`~redcrl_jsbsim.episodes.workers.RolloutWorker`
+(each call plays one whole episode and returns it), or evaluation's jobs (:func:`ray_validator`: a run's
+validations on :mod:`~redcrl_jsbsim.episodes.parallel_eval`, as on local processes). Without an address a
+local Ray is started on demand with this machine's cores (and shut down at the end); with one, the driver joins
+that cluster, whose nodes need this package installed. Ray is an optional extra: ``pip install -e '.[ray]'``.
 """
 
 from __future__ import annotations
@@ -21,11 +19,10 @@ from typing import Any
 
 from redcrl_jsbsim.agent.config import AgentConfig
 from redcrl_jsbsim.errors import ConfigError
-from redcrl_jsbsim.episodes.rollout import EpisodeResult
-from redcrl_jsbsim.episodes.validators import InProcessValidator, ValidationJob, Validator, play_job
+from redcrl_jsbsim.episodes.validators import Validator, pool_validator
 from redcrl_jsbsim.episodes.deaths import Deaths, rollout_failure
 from redcrl_jsbsim.episodes.pool import import_path
-from redcrl_jsbsim.episodes.workers import EpisodeData, RolloutWorker, WorkerSpec, WorkerState
+from redcrl_jsbsim.episodes.workers import RolloutWorker, WorkerState
 
 ADDRESS = re.compile(r"^(auto|(ray://)?[A-Za-z0-9_.\-]+:\d{1,5})$")
 
@@ -95,75 +92,114 @@ def shutdown() -> None:
 
 
 class _Actor:
-    """The Ray actor around a rollout worker."""
+    """The Ray actor around a worker: ``player(spec)``, which plays each message it is given."""
 
-    def __init__(self, spec: WorkerSpec) -> None:
-        self.worker = RolloutWorker(spec)
+    def __init__(self, player: Callable[[Any], Any], spec: Any) -> None:
+        self.worker = player(spec)
 
-    def play(self, state: WorkerState | None) -> EpisodeData:
-        return self.worker.play(state)
+    def play(self, message: Any) -> Any:
+        return self.worker.play(message)
 
     def pid(self) -> int:
         return os.getpid()
 
 
-class RayPool:
-    """N Ray actors, one CPU each; the same interface as episodes.pool.LocalPool.
+class ActorWorker:
+    """One actor of a :class:`RayPool` (``slot``, ``pid``, ``job``: the job it is playing, as a local pool's
+    Worker; ``stale``: its next training call carries the newest state)."""
 
-    Each actor has ``DEPTH`` calls in flight, so it starts its next episode the moment one ends instead of
-    waiting for the driver to collect the result and call again (the local processes likewise play on while
-    their finished episode waits in the pipe); new weights ride on the next call made after ``publish``."""
+    def __init__(self, actor: Any, slot: int) -> None:
+        self.actor, self.slot, self.pid, self.job, self.stale = actor, slot, 0, None, True
+
+
+class ReplaceActor:
+    """Training on Ray: a dead actor's unfinished episodes are lost and a new actor takes its slot at once, with
+    the newest state (one that dies before it starts counts as another death). WorkerFailure when a slot's
+    actors die :data:`~redcrl_jsbsim.episodes.deaths.MAX_DEATHS` times in a row without an episode."""
+
+    def __init__(self) -> None:
+        self._deaths = Deaths()
+
+    def finished(self, worker: ActorWorker) -> None:
+        self._deaths.finished(worker.slot)
+
+    def died(self, pool: RayPool, worker: ActorWorker, cause: str) -> None:
+        while True:
+            self._deaths.died(worker.slot, rollout_failure(worker.slot, f"last: {cause}"))
+            try:
+                replacement = pool.restart(worker)
+                break
+            except pool.actor_died as died:
+                cause = type(died).__name__
+        pool.report(f"{pool.what.format(slot=worker.slot)} (Ray actor, pid {worker.pid}) died ({cause}); its "
+                    f"unfinished episode is lost; started a new actor (pid {replacement.pid}) in its place")
+
+
+class RayPool:
+    """N Ray actors, one CPU each, with the interface of episodes.pool.LocalPool (``address``: the cluster to
+    join, :func:`connect`; ``what``: how reports name a worker); ``on_death`` by default :class:`ReplaceActor`.
+
+    In training each actor has ``DEPTH`` calls in flight, so it starts its next episode the moment one ends
+    instead of waiting for the driver to collect the result and call again (the local processes likewise play
+    on while their finished episode waits in the pipe); new weights ride on the next call made after
+    ``publish``. Calls of a replaced actor are dropped, not reported again."""
 
     DEPTH = 2
 
-    def __init__(self, n: int, make_spec: Callable[[int], WorkerSpec], report: Callable[[str], None],
-                 address: str | None = None) -> None:
+    def __init__(self, n: int, make_spec: Callable[[int], Any], report: Callable[[str], None],
+                 address: str | None = None, *, player: Callable[[Any], Any] | None = None,
+                 what: str = "rollout worker {slot}", jobs: list[Any] | None = None, on_death: Any = None) -> None:
         self._ray = ray = _ray()
         self._owns = connect(address)
+        self.actor_died = ray.exceptions.RayActorError
         self._actor_class = ray.remote(num_cpus=1, max_restarts=0)(_Actor)
-        self._make_spec = make_spec
-        self._report = report
+        self._make_spec, self._player = make_spec, RolloutWorker if player is None else player
+        self.report, self.jobs, self.what = report, jobs, what
+        self._on_death = ReplaceActor() if on_death is None else on_death
         self._state_ref: Any = None
-        self._actors: list[Any] = []
-        self._pids: list[int] = []
-        self._generation: list[int] = []
-        """How many times each slot's actor was replaced: calls of a replaced actor are dropped, not re-reported."""
-        self._stale: list[bool] = []
-        self._deaths = Deaths()
-        self._calls: dict[Any, tuple[int, int]] = {}
-        """In-flight play() call -> (slot, generation)."""
+        self._workers: list[ActorWorker] = []
+        self._calls: dict[Any, ActorWorker] = {}
+        """In-flight play() call -> the actor's worker."""
         try:
-            for slot in range(n):
-                self._actors.append(self._actor_class.remote(make_spec(slot)))
-                self._generation.append(0)
-                self._stale.append(True)
-            self._pids = ray.get([actor.pid.remote() for actor in self._actors])
+            self._workers = [self._launch(slot) for slot in range(n)]
+            for w, pid in zip(self._workers, ray.get([w.actor.pid.remote() for w in self._workers])):
+                w.pid = pid
+                self._fill(w)
         except BaseException:
             self.close()
             raise
 
+    def _launch(self, slot: int) -> ActorWorker:
+        return ActorWorker(self._actor_class.remote(self._player, self._make_spec(slot)), slot)
+
     def pids(self) -> list[int]:
         """Process ids of the actors (on this machine for a local Ray)."""
-        return list(self._pids)
+        return [w.pid for w in self._workers]
 
     def publish(self, state: WorkerState) -> None:
         self._state_ref = self._ray.put(state)
-        self._stale = [True] * len(self._actors)
-        for slot in range(len(self._actors)):
-            self._fill(slot)
+        for w in self._workers:
+            w.stale = True
+            self._fill(w)
 
-    def _fill(self, slot: int) -> None:
-        """Calls to ``slot``'s actor until it has DEPTH in flight (none before the first publish)."""
+    def _fill(self, w: ActorWorker) -> None:
+        """The next job to an idle actor; in training calls until it has DEPTH in flight (none before the first
+        publish)."""
+        if self.jobs is not None:
+            if w.job is None and self.jobs:
+                w.job = self.jobs.pop()
+                self._calls[w.actor.play.remote(w.job)] = w
+            return
         if self._state_ref is None:
             return
-        key = (slot, self._generation[slot])
-        for _ in range(self.DEPTH - sum(1 for k in self._calls.values() if k == key)):
-            state = self._state_ref if self._stale[slot] else None
-            self._stale[slot] = False
-            self._calls[self._actors[slot].play.remote(state)] = key
+        for _ in range(self.DEPTH - sum(1 for v in self._calls.values() if v is w)):
+            state = self._state_ref if w.stale else None
+            w.stale = False
+            self._calls[w.actor.play.remote(state)] = w
 
-    def poll(self, timeout: float) -> list[EpisodeData]:
-        """The episodes finished so far, waiting up to ``timeout`` s for the first one."""
+    def poll(self, timeout: float | None) -> list[Any]:
+        """The results finished so far (waiting up to ``timeout`` s for one, None: until one); dead actors are
+        left to ``on_death``."""
         if not self._calls:
             return []
         refs = list(self._calls)
@@ -172,78 +208,49 @@ class RayPool:
             ready += self._ray.wait(rest, num_returns=len(rest), timeout=0)[0]
         out = []
         for ref in ready:
-            slot, generation = self._calls.pop(ref)
+            w = self._calls.pop(ref)
             try:
-                episode = self._ray.get(ref)
-            except self._ray.exceptions.RayActorError as exc:
-                if generation == self._generation[slot]:
-                    self._replace(slot, exc)
+                out.append(self._ray.get(ref))
+            except self.actor_died as exc:
+                if w in self._workers:
+                    self._on_death.died(self, w, type(exc).__name__)
                 continue
-            out.append(episode)
-            self._deaths.finished(slot)
-            if generation == self._generation[slot]:
-                self._fill(slot)
+            w.job = None
+            self._on_death.finished(w)
+            if w in self._workers:
+                self._fill(w)
         return out
 
-    def _replace(self, slot: int, exc: Exception) -> None:
-        self._ray.kill(self._actors[slot], no_restart=True)
-        old = self._pids[slot]
-        while True:  # a new actor; one that dies before its first episode counts as another death
-            self._deaths.died(slot, rollout_failure(slot, f"last: {type(exc).__name__}"))
-            actor = self._actor_class.remote(self._make_spec(slot))
-            try:
-                self._pids[slot] = self._ray.get(actor.pid.remote())
-                break
-            except self._ray.exceptions.RayActorError as died:
-                self._ray.kill(actor, no_restart=True)
-                exc = died
-        self._actors[slot] = actor
-        self._generation[slot] += 1
-        self._stale[slot] = True
-        self._fill(slot)
-        self._report(f"rollout worker {slot} (Ray actor, pid {old}) died ({type(exc).__name__}); its unfinished episode is "
-                     f"lost; started a new actor (pid {self._pids[slot]}) in its place")
+    def restart(self, w: ActorWorker) -> ActorWorker:
+        """A new actor in ``w``'s place (with the newest state, or the next job); :attr:`actor_died` when it dies
+        before it starts."""
+        self._ray.kill(w.actor, no_restart=True)
+        replacement = self._launch(w.slot)
+        try:
+            replacement.pid = self._ray.get(replacement.actor.pid.remote())
+        except self.actor_died:
+            self._ray.kill(replacement.actor, no_restart=True)
+            raise
+        self._workers[self._workers.index(w)] = replacement
+        self._fill(replacement)
+        return replacement
+
+    def drop(self, w: ActorWorker) -> None:
+        """No actor in ``w``'s place."""
+        self._ray.kill(w.actor, no_restart=True)
+        self._workers.remove(w)
 
     def close(self) -> None:
-        for actor in self._actors:
-            self._ray.kill(actor, no_restart=True)
-        self._actors, self._calls = [], {}
+        for w in self._workers:
+            self._ray.kill(w.actor, no_restart=True)
+        self._workers, self._calls = [], {}
         if self._owns:
             self._ray.shutdown()
             self._owns = False
 
 
-class RayValidator:
-    """Each validation as ``tasks`` Ray tasks of one CPU, each a contiguous slice of its seeds."""
-
-    def __init__(self, tasks: int) -> None:
-        self._ray = ray = _ray()
-        self._play = ray.remote(num_cpus=1, max_retries=3)(play_job)
-        self.tasks = tasks
-        self.description = f"on {tasks} Ray task{'s' if tasks > 1 else ''} of one CPU beside the learner"
-        self._refs: list[Any] = []
-
-    def start(self, job: ValidationJob) -> None:
-        self.close()
-        n = job.episodes
-        bounds = [n * i // self.tasks for i in range(self.tasks + 1)]
-        job_ref = self._ray.put(job)
-        self._refs = [self._play.remote(job_ref, a, b - a) for a, b in zip(bounds, bounds[1:]) if b > a]
-
-    def result(self) -> list[EpisodeResult]:
-        refs, self._refs = self._refs, []
-        return [r for part in self._ray.get(refs) for r in part]
-
-    def close(self) -> None:
-        for ref in self._refs:
-            self._ray.cancel(ref, force=True)
-        self._refs = []
-
-
-def ray_validator(config: AgentConfig, workers: int) -> Validator:
-    """Ray tasks on the cluster's CPUs left by the learner and the ``workers`` rollout actors, or the learner's
-    process when none is left."""
-    spare = int(_ray().cluster_resources().get("CPU", 0)) - 1 - workers
-    if spare < 1:
-        return InProcessValidator()
-    return RayValidator(min(spare, config.validation_episodes))
+def ray_validator(config: AgentConfig, workers: int, report: Callable[[str], None]) -> Validator:
+    """Evaluation actors on the cluster's CPUs left by the learner and the ``workers`` rollout actors, or the
+    learner's process when none is left."""
+    return pool_validator(config, workers, report, int(_ray().cluster_resources().get("CPU", 0)), RayPool,
+                          ("Ray actor of one CPU", "Ray actors of one CPU"))

@@ -1,5 +1,5 @@
-"""Where a training run's validations are played: evaluation processes beside the learner, or the learner's
-own process when no core is spare (Ray actors: :class:`~redcrl_jsbsim.episodes.ray_pool.RayValidator`).
+"""Where a training run's validations are played: evaluation processes beside the learner (Ray actors with
+:func:`~redcrl_jsbsim.episodes.ray_pool.ray_validator`), or the learner's own process when no core is spare.
 
 A validator plays one :class:`ValidationJob` at a time: :meth:`start` hands it over and returns at once (the
 in-process one plays it there and then), :meth:`result` waits for its episodes, in seed order. Each job is a
@@ -23,6 +23,7 @@ from redcrl_jsbsim.agent.agent import Agent
 from redcrl_jsbsim.agent.config import AgentConfig, apply_overrides
 from redcrl_jsbsim.episodes.evaluation import iter_episodes
 from redcrl_jsbsim.episodes.parallel_eval import iter_parallel_episodes
+from redcrl_jsbsim.episodes.pool import LocalPool
 from redcrl_jsbsim.episodes.rollout import EpisodeResult, env_for
 
 
@@ -53,22 +54,6 @@ def validation_policy(config: dict[str, Any], actor: dict[str, np.ndarray], env:
     return agent
 
 
-def play_job(job: ValidationJob, first: int = 0, count: int | None = None,
-             env: gym.Env | None = None) -> list[EpisodeResult]:
-    """Episodes ``first .. first + count - 1`` of ``job`` (all by default) in this process, on ``env`` or a new
-    env of the job's scenario."""
-    count = job.episodes - first if count is None else count
-    own = env is None
-    env = env_for(job.scenario) if env is None else env
-    try:
-        played = iter_episodes(env, validation_policy(job.config, job.actor, env), count, job.seed + first,
-                               progress=False)
-        return [r._replace(episode=r.episode + first) for r in played]
-    finally:
-        if own:
-            env.close()
-
-
 class Validator(Protocol):
     """Plays one validation at a time."""
 
@@ -94,7 +79,8 @@ class InProcessValidator:
     def start(self, job: ValidationJob) -> None:
         if self._env is None:
             self._env = env_for(job.scenario)
-        self._results = play_job(job, env=self._env)
+        policy = validation_policy(job.config, job.actor, self._env)
+        self._results = list(iter_episodes(self._env, policy, job.episodes, job.seed, progress=False))
 
     def result(self) -> list[EpisodeResult]:
         return self._results
@@ -105,13 +91,15 @@ class InProcessValidator:
             self._env = None
 
 
-class ProcessValidator:
-    """Plays each validation on ``processes`` evaluation processes (:func:`iter_parallel_episodes`), driven by a
-    background thread that only waits on their pipes, so the learner goes on learning meanwhile."""
+class PoolValidator:
+    """Plays each validation on ``workers`` workers of a ``make_pool`` pool (:func:`iter_parallel_episodes`:
+    local processes, or Ray actors), driven by a background thread that only waits on them, so the learner goes
+    on learning meanwhile; ``units`` name one worker and several (the description)."""
 
-    def __init__(self, processes: int, report: Callable[[str], None]) -> None:
-        self.processes = processes
-        self.description = f"on {processes} evaluation process{'es' if processes > 1 else ''} beside the learner"
+    def __init__(self, workers: int, report: Callable[[str], None], make_pool: Callable[..., Any],
+                 units: tuple[str, str]) -> None:
+        self.workers, self._make_pool = workers, make_pool
+        self.description = f"on {workers} {units[workers > 1]} beside the learner"
         self._report = report
         self._thread: threading.Thread | None = None
         self._cancel = threading.Event()
@@ -127,7 +115,8 @@ class ProcessValidator:
 
     def _play(self, job: ValidationJob, cancel: threading.Event) -> None:
         make = functools.partial(env_for, job.scenario), functools.partial(validation_policy, job.config, job.actor)
-        episodes = iter_parallel_episodes(*make, job.episodes, job.seed, None, self.processes, self._report)
+        episodes = iter_parallel_episodes(*make, job.episodes, job.seed, None, self.workers, self._report,
+                                          make_pool=self._make_pool)
         try:
             for result in episodes:
                 if cancel.is_set():
@@ -162,11 +151,17 @@ def usable_cores() -> int:
         return os.cpu_count() or 1
 
 
-def local_validator(config: AgentConfig, workers: int, report: Callable[[str], None],
-                    cores: int | None = None) -> Validator:
-    """Evaluation processes on the cores left by the learner and its ``workers`` rollout workers (at most one per
-    validation episode), or the learner's process when none is left."""
-    spare = (usable_cores() if cores is None else cores) - 1 - workers
+def pool_validator(config: AgentConfig, workers: int, report: Callable[[str], None], cores: int,
+                   make_pool: Callable[..., Any], units: tuple[str, str]) -> Validator:
+    """A :class:`PoolValidator` on the ``cores`` left by the learner and its ``workers`` rollout workers (at most
+    one per validation episode), or the learner's process when none is left."""
+    spare = cores - 1 - workers
     if spare < 1:
         return InProcessValidator()
-    return ProcessValidator(min(spare, config.validation_episodes), report)
+    return PoolValidator(min(spare, config.validation_episodes), report, make_pool, units)
+
+
+def local_validator(config: AgentConfig, workers: int, report: Callable[[str], None]) -> Validator:
+    """Evaluation processes on this machine's cores left by the learner and its ``workers`` rollout workers."""
+    return pool_validator(config, workers, report, usable_cores(), LocalPool,
+                          ("evaluation process", "evaluation processes"))
