@@ -123,17 +123,22 @@ def _check_ray(args: argparse.Namespace) -> None:
 
 
 class Backend(NamedTuple):
-    """Where ``--backend NAME`` plays the episodes: its checks, session, pool and validator."""
+    """Where ``--backend NAME`` plays the episodes: its checks, session, pool and validator; whether its workers
+    are processes on the run's own machine, and the flags a run started by the sweep needs to join it."""
 
     check: Callable[[argparse.Namespace], None]
     session: Callable[[argparse.Namespace], ContextManager[object]]
     pool: Callable[[argparse.Namespace], PoolFactory]
     validator: Callable[[AgentConfig, int, Callable[[str], None]], Validator]
+    local: bool
+    run_flags: Callable[[argparse.Namespace], list[str]]
 
 
 BACKENDS = {
-    "process": Backend(_check_local, lambda args: contextlib.nullcontext(), lambda args: LocalPool, local_validator),
+    "process": Backend(_check_local, lambda args: contextlib.nullcontext(), lambda args: LocalPool, local_validator,
+                       True, lambda args: []),
     "ray": Backend(_check_ray, lambda args: ray_pool.session(args.ray_address),
-                   lambda args: functools.partial(ray_pool.RayPool, address=args.ray_address), ray_pool.ray_validator),
+                   lambda args: functools.partial(ray_pool.RayPool, address=args.ray_address), ray_pool.ray_validator,
+                   False, lambda args: ["--ray-address", args.ray_address or ray_pool.session_address()]),
 }
 """``--backend`` names -> backends."""

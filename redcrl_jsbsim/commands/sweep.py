@@ -21,8 +21,9 @@ import signal
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
-from typing import ContextManager
+from typing import ContextManager, NamedTuple
 
 from redcrl_jsbsim import stopping
 from redcrl_jsbsim.agent.agent import resolve_device
@@ -30,7 +31,8 @@ from redcrl_jsbsim.agent.checkpoint import load_checkpoint
 from redcrl_jsbsim.agent.config import apply_overrides
 from redcrl_jsbsim.agent.presets import PRESETS, make_config
 from redcrl_jsbsim.cli import add_version, non_negative_int, positive_float, positive_int, process_entry
-from redcrl_jsbsim.commands.rollout_options import add_worker_arguments, backend_session, check_worker_arguments
+from redcrl_jsbsim.commands.rollout_options import (
+    BACKENDS, add_worker_arguments, backend_session, check_worker_arguments)
 from redcrl_jsbsim.commands.train import parse_set
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.locking import FolderLock
@@ -67,7 +69,7 @@ def build_parser() -> argparse.ArgumentParser:
                         help="hyper-parameter override for every run (repeatable)")
     parser.add_argument("--device", choices=("auto", "cpu", "cuda"), default="cpu",
                         help="passed on to every run's train.py --device (default: %(default)s)")
-    parser.add_argument("--runs-on", choices=("local", "ray"), default="local",
+    parser.add_argument("--runs-on", choices=tuple(LAUNCHERS), default="local",
                         help="where the runs execute: processes on this machine (default) or Ray tasks of 1 + "
                              "--workers CPUs each (their workers: processes on the same node), on a local Ray or "
                              "the cluster of --ray-address; OUT must be on a file system every node sees")
@@ -91,9 +93,7 @@ def train_argv(args: argparse.Namespace, algo: str, seed: int, path: Path, statu
     if args.max_minutes is not None:
         budget += ["--max-minutes", str(args.max_minutes)]
     if args.workers:
-        budget += ["--workers", str(args.workers), "--backend", args.backend]
-    if args.backend == "ray":
-        budget += ["--ray-address", args.ray_address]
+        budget += ["--workers", str(args.workers), "--backend", args.backend, *BACKENDS[args.backend].run_flags(args)]
     if status == "interrupted":
         return ["--resume", str(path), *budget]
     sets = [flag for item in args.overrides for flag in ("--set", item)]
@@ -163,18 +163,48 @@ def parse_seeds(text: str) -> list[int]:
     return list(range(first, last + 1))
 
 
+def _check_here(args: argparse.Namespace) -> None:
+    if args.ray_address is not None and BACKENDS[args.backend].local:
+        raise ConfigError(None, "--ray-address", "given with --backend ray or --runs-on ray only")
+    check_worker_arguments(args)
+
+
+def _run_here(jobs: list[tuple[str, list[str]]], args: argparse.Namespace) -> list[str]:
+    local_workers = args.workers if BACKENDS[args.backend].local else 0
+    return run_all(jobs, args.parallel or max(1, CORES // (1 + local_workers)), args.out)
+
+
+def _check_on_ray(args: argparse.Namespace) -> None:
+    if not BACKENDS[args.backend].local:
+        raise ConfigError(None, "--runs-on", "local with --backend ray (with --runs-on ray a run's workers are "
+                                             "processes on its node: --backend process)")
+    ray_pool.check_address(args.ray_address)
+
+
+class Launcher(NamedTuple):
+    """Where ``--runs-on NAME`` runs the train.py argvs: its flag checks, the Ray session the runs or their workers
+    use (joined now), the check that the session can hold a run, and how the runs are started (the names of
+    those that failed)."""
+
+    check: Callable[[argparse.Namespace], None]
+    session: Callable[[argparse.Namespace], ContextManager[object]]
+    fits: Callable[[argparse.Namespace], None]
+    run: Callable[[list[tuple[str, list[str]]], argparse.Namespace], list[str]]
+
+
+LAUNCHERS = {
+    "local": Launcher(_check_here, backend_session, lambda args: None, _run_here),
+    "ray": Launcher(_check_on_ray, lambda args: ray_pool.session(args.ray_address),
+                    lambda args: check_fits(1 + args.workers),
+                    lambda jobs, args: run_on_ray(jobs, args.out, cpus=1 + args.workers, parallel=args.parallel)),
+}
+"""``--runs-on`` names -> launchers."""
+
+
 def check(args: argparse.Namespace) -> list[int]:
     """The seeds; ConfigError for a bad scenario, seed range, override, worker or placement flag, before any run
     starts."""
-    if args.runs_on == "ray":
-        if args.backend == "ray":
-            raise ConfigError(None, "--runs-on", "local with --backend ray (with --runs-on ray a run's workers are "
-                                                 "processes on its node: --backend process)")
-        ray_pool.check_address(args.ray_address)
-    elif args.ray_address is not None and args.backend != "ray":
-        raise ConfigError(None, "--ray-address", "given with --backend ray or --runs-on ray only")
-    else:
-        check_worker_arguments(args)
+    LAUNCHERS[args.runs_on].check(args)
     seeds = parse_seeds(args.seeds)
     load_scenario(args.scenario)
     for algo in args.algos:
@@ -186,13 +216,9 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         seeds = check(args)
-        with session(args):
-            if args.backend == "ray" and args.ray_address is None:
-                args.ray_address = ray_pool.session_address()  # every run joins the one local session
-            if args.runs_on == "ray":
-                check_fits(1 + args.workers)
-            if args.parallel is None and args.runs_on == "local":
-                args.parallel = max(1, CORES // (1 + args.workers)) if args.backend == "process" else CORES
+        launcher = LAUNCHERS[args.runs_on]
+        with launcher.session(args):  # with --backend ray every run joins the one session
+            launcher.fits(args)
             text = sweep(args, seeds)
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
@@ -204,11 +230,6 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     print(text)
     return 0
-
-
-def session(args: argparse.Namespace) -> ContextManager[object]:
-    """The Ray session the runs (``--runs-on ray``) or their workers (``--backend ray``) use, joined now."""
-    return ray_pool.session(args.ray_address) if args.runs_on == "ray" else backend_session(args)
 
 
 def sweep(args: argparse.Namespace, seeds: list[int]) -> str | None:
@@ -232,10 +253,7 @@ def _sweep(args: argparse.Namespace, seeds: list[int]) -> str | None:
                         shutil.rmtree(path)  # started, but never reached a checkpoint: nothing to resume
             if status != "finished":
                 jobs.append((path.name, train_argv(args, algo, seed, path, status)))
-    if args.runs_on == "ray":
-        failed = run_on_ray(jobs, args.out, cpus=1 + args.workers, parallel=args.parallel)
-    else:
-        failed = run_all(jobs, args.parallel, args.out)
+    failed = LAUNCHERS[args.runs_on].run(jobs, args)
     if failed:
         print(f"error: {', '.join(failed)}: runs that failed (see their .log files)", file=sys.stderr)
         return None
