@@ -50,6 +50,7 @@ def test_a_plain_env_gets_neutral_values() -> None:
         adapter = contract.adapter_for(env)
         assert type(adapter) is contract.EnvAdapter and adapter.name == "Pendulum-v1" and adapter.scenario is None
         assert adapter.reset_options(1000.0) == {} and math.isnan(adapter.decision_period_s)
+        assert adapter.sectors({}) == contract.NO_SECTORS
         with pytest.raises(ConfigError, match="an LRGDE env"):
             adapter.world()
     finally:
@@ -70,5 +71,6 @@ def test_lrgde_is_behind_its_adapter() -> None:
         assert adapter.reset_options(1500.0) == {contract.R_DET: 1500.0}
         _, info = env.reset(seed=0, options=adapter.reset_options(1500.0))
         assert contract.r_det_m(info) == 1500.0 and set(contract.StepInfo.__annotations__) <= set(info)
+        assert adapter.sectors(info) is info["sectors"]
     finally:
         env.close()

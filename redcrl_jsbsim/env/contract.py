@@ -3,8 +3,9 @@
 They use Gymnasium's API (``reset``, ``step``, the spaces) and the ``info`` keys of :class:`StepInfo`, read
 with the functions below (an absent key has its neutral value, so any Gymnasium env can be played and
 trained on). What only LRGDE has sits behind :func:`adapter_for`: :class:`LRGDEAdapter` for LRGDE (its
-scenario and what the trainer takes from it, reset options, the world for the exporters), :class:`EnvAdapter`'s
-neutral values for any other env (no scenario: the trainer's curriculum is one fixed stage, no reset options).
+scenario and what the trainer takes from it, reset options, the world and the threats in its sensor sectors for
+the exporters), :class:`EnvAdapter`'s neutral values for any other env (no scenario: the trainer's curriculum is
+one fixed stage, no reset options, empty sectors).
 """
 
 from __future__ import annotations
@@ -23,6 +24,8 @@ REASON, THREAT_INDEX, DISTANCE, R_DET = "reason", "threat_index", "distance_to_t
 """The info keys the project reads (:class:`StepInfo`)."""
 SUCCESS = "success"
 """The ``reason`` of a success."""
+NO_SECTORS: tuple[int, int, int] = (-1, -1, -1)
+"""Empty (left, front, right) sensor sectors (:meth:`EnvAdapter.sectors`)."""
 
 
 class StepInfo(TypedDict, total=False):
@@ -95,6 +98,10 @@ class EnvAdapter:
         """The reset options of a training episode at ``r_det``."""
         return {}
 
+    def sectors(self, info: dict[str, Any]) -> tuple[int, int, int]:
+        """The threat index in each (left, front, right) sensor sector after a step, -1 empty (the events)."""
+        return NO_SECTORS
+
     def world(self) -> LRGDEEnv:
         """The LRGDE env underneath, for the exporters (snapshots, aircraft, edits); a ConfigError otherwise."""
         raise ConfigError(self.name, None, "an LRGDE env (recording and live links draw its world snapshots)")
@@ -117,6 +124,9 @@ class LRGDEAdapter(EnvAdapter):
 
     def reset_options(self, r_det: float) -> dict[str, Any]:
         return {R_DET: r_det}
+
+    def sectors(self, info: dict[str, Any]) -> tuple[int, int, int]:
+        return info["sectors"]
 
     def world(self) -> LRGDEEnv:
         return self.core

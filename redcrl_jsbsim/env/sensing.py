@@ -19,7 +19,8 @@ from typing import Iterable, NamedTuple, Sequence
 from redcrl_jsbsim.world import Threat
 
 LEFT, FRONT, RIGHT = 0, 1, 2
-SECTOR_NAMES = ("left", "front", "right")
+SECTOR_NAMES: tuple[str, str, str] = ("left", "front", "right")
+"""The sectors in index order: the order of ``info['sectors']`` (see docs/ARCHITECTURE.md)."""
 EMPTY = -1
 _PI, _TAU = math.pi, 2.0 * math.pi
 

@@ -122,7 +122,8 @@ class EpisodeCapture:
     def begin(self, env: Any, info: Mapping[str, Any], seed: int | None, episode_index: int,
               options: Mapping[str, Any] | None, env_id: str, stage: int | None = None) -> None:
         """Call right after ``env.reset``."""
-        core = self._world = contract.adapter_for(env).world()
+        adapter = contract.adapter_for(env)
+        core = self._world = adapter.world()
         snapshot = core.snapshot()
         scenario = core.scenario
         self._header = EpisodeHeader(
@@ -142,7 +143,7 @@ class EpisodeCapture:
         self._last_threats = None
         self._append(snapshot, contract.distance_m(info))
         self._actions, self._rewards = [], []
-        self._events = self._tracker.reset(snapshot.t_s, info, stage)
+        self._events = self._tracker.reset(adapter, snapshot.t_s, info, stage)
 
     def add(self, env: Any, action: Any, reward: float, info: Mapping[str, Any]) -> None:
         """Call right after ``env.step(action)``."""

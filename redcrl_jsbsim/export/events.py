@@ -2,7 +2,8 @@
 
 The recorder stores these events, the ACMI writer turns them into Tacview
 events and the MAVLink link into STATUSTEXT messages, so they are derived in
-exactly one place: :class:`EventTracker`, from the env's ``info``.
+exactly one place: :class:`EventTracker`, from the env's ``info`` read through
+the env contract (:mod:`~redcrl_jsbsim.env.contract`: its keys, the adapter's sectors).
 """
 
 from __future__ import annotations
@@ -10,10 +11,9 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import Any, NamedTuple
 
+from redcrl_jsbsim.env import contract
+from redcrl_jsbsim.env.sensing import SECTOR_NAMES
 from redcrl_jsbsim.env.snapshot import threat_label
-
-SECTOR_NAMES: tuple[str, str, str] = ("left", "front", "right")
-"""Order of ``info['sectors']`` (see docs/ARCHITECTURE.md)."""
 
 _TAKEOVER_TEXT: Mapping[str, str] = {
     "left_zone": "left the mission zone",
@@ -63,19 +63,22 @@ class EventTracker:
     """
 
     def __init__(self) -> None:
-        self._sectors: tuple[int, int, int] = (-1, -1, -1)
+        self._sectors = contract.NO_SECTORS
+        self._adapter: contract.EnvAdapter | None = None
 
-    def reset(self, t_s: float, info: Mapping[str, Any], stage: int | None = None) -> list[EpisodeEvent]:
-        self._sectors = (-1, -1, -1)
-        events = [EpisodeEvent(0, t_s, "stage", stage_text(float(info["r_det_m"]), stage))]
-        events += self._sector_events(0, t_s, info["sectors"])
+    def reset(self, adapter: contract.EnvAdapter, t_s: float, info: dict[str, Any],
+              stage: int | None = None) -> list[EpisodeEvent]:
+        """The events at reset of the env behind ``adapter`` (its sectors are read each step)."""
+        self._sectors, self._adapter = contract.NO_SECTORS, adapter
+        events = [EpisodeEvent(0, t_s, "stage", stage_text(contract.r_det_m(info), stage))]
+        events += self._sector_events(0, t_s, adapter.sectors(info))
         return events
 
-    def step(self, step: int, t_s: float, info: Mapping[str, Any]) -> list[EpisodeEvent]:
-        events = self._sector_events(step, t_s, info["sectors"])
-        reason = info.get("reason")
+    def step(self, step: int, t_s: float, info: dict[str, Any]) -> list[EpisodeEvent]:
+        events = self._sector_events(step, t_s, self._adapter.sectors(info))  # type: ignore[union-attr]
+        reason = info.get(contract.REASON)
         if reason is not None:
-            events.append(outcome_event(step, t_s, reason, int(info.get("threat_index", -1)), info))
+            events.append(outcome_event(step, t_s, reason, contract.threat_index(info), info))
         return events
 
     def _sector_events(self, step: int, t_s: float, sectors: Sequence[int]) -> list[EpisodeEvent]:
@@ -97,11 +100,10 @@ class EventTracker:
         return left + entered  # a threat moving between sectors leaves one before it enters the next
 
 
-def outcome_event(step: int, t_s: float, reason: str, threat_index: int, info: Mapping[str, Any]) -> EpisodeEvent:
+def outcome_event(step: int, t_s: float, reason: str, threat_index: int, info: dict[str, Any]) -> EpisodeEvent:
     """The closing event: success, failure (a threat's cutoff radius) or takeover (anything else)."""
-    if reason == "success":
-        distance = float(info.get("distance_to_target_m", float("nan")))
-        text = f"Success: target at {distance:.0f} m, within R_det = {float(info['r_det_m']):.0f} m"
+    if reason == contract.SUCCESS:
+        text = f"Success: target at {contract.distance_m(info):.0f} m, within R_det = {contract.r_det_m(info):.0f} m"
         return EpisodeEvent(step, t_s, "success", text)
     if reason == "threat":
         text = f"Failure: inside the cutoff radius of {threat_label(threat_index)}"

@@ -77,14 +77,15 @@ class MavlinkObserver:
         self._world: Any = None
 
     def on_reset(self, env: gym.Env, obs: np.ndarray, info: dict[str, Any], start: EpisodeStart) -> None:
-        core = self._world = contract.adapter_for(env).world()
+        adapter = contract.adapter_for(env)
+        core = self._world = adapter.world()
         if self.link.operator is not None:
             self.link.operator.attach(env)
         snapshot = core.snapshot()
         self.link.set_params(episode_params(contract.r_det_m(info), len(snapshot.threats),
                                             core.scenario.timing.decision_period_s))
         self.link.begin_episode()
-        events = self._tracker.reset(snapshot.t_s, info)
+        events = self._tracker.reset(adapter, snapshot.t_s, info)
         self.link.send_frame(frame_from_snapshot(snapshot, contract.distance_m(info)), events)
 
     def on_step(self, env: gym.Env, action: np.ndarray, obs: np.ndarray, reward: float, terminated: bool,
@@ -116,7 +117,8 @@ class TacviewObserver:
         server.set_join_lines(lambda: self._header + (self._writer.state_lines() if self._writer else []))
 
     def on_reset(self, env: gym.Env, obs: np.ndarray, info: dict[str, Any], start: EpisodeStart) -> None:
-        core = self._world = contract.adapter_for(env).world()
+        adapter = contract.adapter_for(env)
+        core = self._world = adapter.world()
         snapshot = core.snapshot()
         lines: list[str] = []
         if self._writer is None:
@@ -127,7 +129,7 @@ class TacviewObserver:
         else:
             self._offset_s = self._writer.time_s + 1.0
             lines = self._writer.remove_all()
-        self._send(snapshot, info, self._tracker.reset(snapshot.t_s, info), lines)
+        self._send(snapshot, info, self._tracker.reset(adapter, snapshot.t_s, info), lines)
 
     def on_step(self, env: gym.Env, action: np.ndarray, obs: np.ndarray, reward: float, terminated: bool,
                 truncated: bool, info: dict[str, Any]) -> None:
