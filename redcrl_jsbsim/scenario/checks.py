@@ -32,22 +32,13 @@ def check_scenario(scenario: Scenario, source: str | Path | None) -> None:
 
 def check_aircraft_fit(scenario: Scenario, source: str | Path | None, aircraft: str, envelope: Envelope) -> None:
     """The UAV's start altitudes and speeds must lie where the aircraft trims."""
-    alt = scenario.uav.altitude_m
-    if alt[0] < envelope.alt_min_m or alt[1] > envelope.alt_max_m:
-        raise ConfigError(
-            source,
-            "uav.altitude_m",
-            f"altitudes within the {aircraft} envelope {envelope.alt_min_m:g}..{envelope.alt_max_m:g} m, "
-            f"got [{alt[0]:g}, {alt[1]:g}]",
-        )
-    tas = scenario.uav.tas_mps
-    if tas[0] < envelope.tas_min_mps or tas[1] > envelope.tas_max_mps:
-        raise ConfigError(
-            source,
-            "uav.tas_mps",
-            f"airspeeds within the {aircraft} envelope {envelope.tas_min_mps:g}..{envelope.tas_max_mps:g} m/s, "
-            f"got [{tas[0]:g}, {tas[1]:g}]",
-        )
+    for field, (lo, hi), (lo_ok, hi_ok), what, unit in (
+        ("uav.altitude_m", scenario.uav.altitude_m, (envelope.alt_min_m, envelope.alt_max_m), "altitudes", "m"),
+        ("uav.tas_mps", scenario.uav.tas_mps, (envelope.tas_min_mps, envelope.tas_max_mps), "airspeeds", "m/s"),
+    ):
+        if lo < lo_ok or hi > hi_ok:
+            raise ConfigError(source, field, f"{what} within the {aircraft} envelope {lo_ok:g}..{hi_ok:g} {unit}, "
+                                             f"got [{lo:g}, {hi:g}]")
 
 
 def min_launch_to_target_m(scenario: Scenario) -> float:

@@ -80,24 +80,18 @@ class MFTEReplay(PrioritizedReplay):
 
     def __init__(
         self,
-        capacity: int,
-        obs_dim: int,
-        act_dim: int,
-        history: int = 1,
-        *,
+        *sizes: int,
         alpha: float = 0.3,
         beta0: float = 0.1,
-        beta_increment: float = 1e-4,
         weights: tuple[float, float, float] = (1 / 3, 1 / 3, 1 / 3),
         k1: float = 1.0,
         k2: float = 1.0,
         curriculum_factor: float = 0.5,
-        eps: float = 1e-6,
-        n_step: int = 1,
-        gamma: float | None = None,
+        **prioritized: Any,
     ) -> None:
-        super().__init__(capacity, obs_dim, act_dim, history, alpha=alpha, beta0=beta0,
-                         beta_increment=beta_increment, eps=eps, n_step=n_step, gamma=gamma)
+        """``sizes`` and ``prioritized``: the other arguments of :class:`PrioritizedReplay` (capacity, obs_dim,
+        act_dim, history; beta_increment, eps, n_step, gamma), with MFTE's own defaults of alpha and beta0."""
+        super().__init__(*sizes, alpha=alpha, beta0=beta0, **prioritized)
         weights = tuple(float(w) for w in weights)
         if len(weights) != 3 or not all(np.isfinite(w) and w >= 0 for w in weights) or sum(weights) <= 0:
             raise ConfigError(None, "weights", f"three finite weights >= 0 with a positive sum, got {weights!r}")
