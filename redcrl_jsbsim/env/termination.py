@@ -18,7 +18,6 @@ from redcrl_jsbsim.scenario import Scenario
 from redcrl_jsbsim.world import Threat
 
 REASONS = ("success", "threat", "left_zone", "altitude", "diverged", "time_limit")
-TRUNCATION_REASONS = frozenset({"time_limit"})
 
 
 def first_threat_hit(e: float, n: float, threats: Sequence[Threat]) -> int:

@@ -44,7 +44,6 @@ def range_of(**bounds: float) -> Any:
 
 
 PositiveRange = range_of(gt=0, le=MAX_DISTANCE_M)
-NonNegativeRange = range_of(ge=0, le=MAX_DISTANCE_M)
 SpeedRange = range_of(ge=0, le=MAX_SPEED_MPS)
 FractionRange = range_of(ge=0, le=1)
 AngleRange = range_of(ge=-360, le=360)

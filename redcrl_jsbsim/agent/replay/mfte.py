@@ -126,10 +126,6 @@ class MFTEReplay(PrioritizedReplay):
     def reward_range(self) -> tuple[float, float]:
         return self._r_min, self._r_max
 
-    def sample_counts(self, indices: np.ndarray) -> np.ndarray:
-        """N_i of the given slots."""
-        return self._counts[np.asarray(indices, dtype=np.int64)].copy()
-
     def factors(self, indices: np.ndarray, td_errors: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(f_LV, f_DV, f_IV) of ``indices`` for the given TD errors under the current globals (for logs and tests)."""
         slots = np.asarray(indices, dtype=np.int64)
