@@ -76,7 +76,7 @@ class GaussianNoise(ExplorationNoise):
 
 
 class OrnsteinUhlenbeckNoise(ExplorationNoise):
-    """Temporally correlated noise x += theta (mu - x) + sigma N(0, 1) per step (unit time step), x = mu at reset.
+    """Temporally correlated noise x += -theta x + sigma N(0, 1) per step (unit time step), x = 0 at reset.
 
     The stationary standard deviation is sigma / sqrt(theta (2 - theta)).
     """
@@ -84,20 +84,19 @@ class OrnsteinUhlenbeckNoise(ExplorationNoise):
     kind = "ou"
     _STATE = ("sigma", "x")
 
-    def __init__(self, act_dim: int, sigma: float = 0.2, theta: float = 0.15, mu: float = 0.0) -> None:
+    def __init__(self, act_dim: int, sigma: float = 0.2, theta: float = 0.15) -> None:
         super().__init__(act_dim, sigma)
         if not np.isfinite(theta) or not 0.0 < theta <= 1.0:
             raise ConfigError(None, "ou_theta", f"a mean-reversion rate in (0, 1] per step, got {theta!r}")
         self.theta = float(theta)
-        self.mu = float(mu)
-        self._x = np.full(self.act_dim, self.mu)
+        self._x = np.zeros(self.act_dim)
 
     def sample(self, rng: np.random.Generator) -> np.ndarray:
-        self._x = self._x + self.theta * (self.mu - self._x) + rng.normal(0.0, self._sigma, self.act_dim)
+        self._x = self._x - self.theta * self._x + rng.normal(0.0, self._sigma, self.act_dim)
         return self._x.copy()
 
     def reset(self) -> None:
-        self._x = np.full(self.act_dim, self.mu)
+        self._x = np.zeros(self.act_dim)
 
     def state_dict(self) -> dict[str, Any]:
         return {**super().state_dict(), "x": self._x.copy()}

@@ -123,8 +123,8 @@ class LocalPool:
 
     def __init__(self, n: int, make_spec: Callable[[int], Any], report: Callable[[str], None], *,
                  player: Callable[[Any], Any] | None = None, what: str = "rollout worker {slot}",
-                 jobs: list[Any] | None = None, on_death: Any = None, start_method: str = "spawn") -> None:
-        self._context = mp.get_context(start_method)
+                 jobs: list[Any] | None = None, on_death: Any = None) -> None:
+        self._context = mp.get_context("spawn")
         self._make_spec, self._what = make_spec, what
         self._player = RolloutWorker if player is None else player
         self.report = report

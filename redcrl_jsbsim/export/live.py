@@ -49,10 +49,9 @@ class OperatorPolicy:
 class LiveControl:
     """Paces episodes at ``speed`` x real time (None: as fast as they run) and honours pause / next episode."""
 
-    def __init__(self, operator: EnvOperator, services: Sequence[Callable[[], None]], speed: float | None = 1.0,
-                 clock: Callable[[], float] = time.monotonic, sleep: Callable[[float], None] = time.sleep) -> None:
+    def __init__(self, operator: EnvOperator, services: Sequence[Callable[[], None]],
+                 speed: float | None = 1.0) -> None:
         self.operator, self.services, self.speed = operator, tuple(services), speed
-        self._clock, self._sleep = clock, sleep
         self._start = 0.0
         self._world: Any = None
         self.steps = 0
@@ -60,7 +59,7 @@ class LiveControl:
     def on_reset(self, env: Any, obs: np.ndarray, info: dict[str, Any], start: Any) -> None:
         self.operator.attach(env)
         self._world = adapter_for(env).world()
-        self._start = self._clock()
+        self._start = time.monotonic()
 
     def on_step(self, env: Any, action: np.ndarray, obs: np.ndarray, reward: float, terminated: bool,
                 truncated: bool, info: dict[str, Any]) -> None:
@@ -71,10 +70,10 @@ class LiveControl:
         while True:
             if self.operator.restart_requested:
                 raise EpisodeRestart
-            now = self._clock()
+            now = time.monotonic()
             if self.operator.paused:
                 self._wait(POLL_S)
-                self._start += self._clock() - now  # a pause does not make the next steps late
+                self._start += time.monotonic() - now  # a pause does not make the next steps late
                 continue
             if due is None or now >= due:
                 break
@@ -84,7 +83,7 @@ class LiveControl:
 
     def _wait(self, seconds: float) -> None:
         self._serve()
-        self._sleep(seconds)
+        time.sleep(seconds)
 
     def _serve(self) -> None:
         for service in self.services:

@@ -79,10 +79,10 @@ def deg_e7(value_deg: float) -> int:
     return _int(value_deg * 1e7, -(2**31), 2**31 - 1)
 
 
-def _int(value: float, low: int, high: int, default: int = 0) -> int:
-    """Clamp to the field's range; NaN (a diverged simulation) becomes ``default`` instead of an exception."""
+def _int(value: float, low: int, high: int) -> int:
+    """Clamp to the field's range; NaN (a diverged simulation) becomes 0 instead of an exception."""
     if not math.isfinite(value):
-        return default
+        return 0
     return int(min(max(round(value), low), high))
 
 

@@ -29,17 +29,17 @@ _SIGNING_EPOCH_S = 1420070400  # 2015-01-01T00:00:00Z: MAVLink signing time stam
 MAX_KEY_FILE_BYTES = 4096
 
 
-def read_key(path: str | Path, source: str = "--signing-key") -> bytes:
+def read_key(path: str | Path) -> bytes:
     """The 32-byte signing key of a key file; ConfigError for a missing, empty or oversized file."""
     path = Path(path)
     try:
         data = path.read_bytes()[:MAX_KEY_FILE_BYTES + 1]
     except OSError as exc:
-        raise ConfigError(source, None, f"a readable key file; {path}: {exc.strerror or exc}") from None
+        raise ConfigError("--signing-key", None, f"a readable key file; {path}: {exc.strerror or exc}") from None
     text = data.decode("utf-8", "replace").strip()
     if not text or len(data) > MAX_KEY_FILE_BYTES:
-        raise ConfigError(source, None, f"a key file of 1..{MAX_KEY_FILE_BYTES} bytes (64 hex digits or a "
-                                        f"passphrase); {path} has {len(data)}")
+        raise ConfigError("--signing-key", None, f"a key file of 1..{MAX_KEY_FILE_BYTES} bytes (64 hex digits "
+                                                 f"or a passphrase); {path} has {len(data)}")
     if len(text) == 64 and all(c in string.hexdigits for c in text):
         return bytes.fromhex(text)
     return hashlib.sha256(text.encode("utf-8")).digest()

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
 
 from tqdm import tqdm
 
@@ -29,8 +28,6 @@ def play_recording(
     recording: Recording,
     link: MavlinkLink | None,
     speed: float = 1.0,
-    clock: Callable[[], float] = time.monotonic,
-    sleep: Callable[[float], None] = time.sleep,
     show_progress: bool = True,
     tacview: TacviewServer | None = None,
 ) -> None:
@@ -51,16 +48,16 @@ def play_recording(
     for event in recording.events:
         events.setdefault(event.step, []).append(event)
     t = recording["t_s"]
-    start = clock()
+    start = time.monotonic()
     where = link.endpoint if link is not None else "Tacview"
     steps = tqdm(range(recording.n_steps), desc=f"live playback x{speed:g} -> {where}",
                  unit="step", disable=not show_progress)
     for i in steps:
         due = start + (t[i] - t[0]) / speed
-        while (wait := due - clock()) > 0:
+        while (wait := due - time.monotonic()) > 0:
             for service in services:
                 service()
-            sleep(min(wait, POLL_S))
+            time.sleep(min(wait, POLL_S))
         if link is not None:
             link.send_frame(recording.frame(i), events.get(i, ()))
         if acmi_steps is not None:

@@ -25,7 +25,6 @@ from typing import Callable, NamedTuple
 
 from redcrl_jsbsim.errors import ConfigError
 
-DEFAULT_PORT = 42674
 MAGIC = b"XtraLib.Stream.0\nTacview.RealTimeTelemetry.0\n"
 MAX_HANDSHAKE_BYTES = 4096
 MAX_BUFFER_BYTES = 1 << 20
@@ -41,12 +40,12 @@ class TacviewAddress(NamedTuple):
     port: int
 
 
-def parse_tacview_address(text: str, source: str = "--tacview-live") -> TacviewAddress:
+def parse_tacview_address(text: str) -> TacviewAddress:
     """``[HOST:]PORT`` (host defaults to loopback); ConfigError naming the flag otherwise."""
     from redcrl_jsbsim.export.mavlink_transport import parse_endpoint
 
     host, _, port = str(text).rpartition(":")
-    endpoint = parse_endpoint(f"tcpin:{host or '127.0.0.1'}:{port}", source)
+    endpoint = parse_endpoint(f"tcpin:{host or '127.0.0.1'}:{port}", "--tacview-live")
     return TacviewAddress(endpoint.host, endpoint.port)
 
 
@@ -67,7 +66,7 @@ class _Viewer:
 class TacviewServer:
     """Host of a real-time session on ``address``; feed it with :meth:`send` and call :meth:`service` often."""
 
-    def __init__(self, address: TacviewAddress, password: str | None = None, host_name: str = "redcrl-jsbsim",
+    def __init__(self, address: TacviewAddress, password: str | None = None,
                  max_buffer_bytes: int = MAX_BUFFER_BYTES) -> None:
         self._server = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
         self._server.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
@@ -79,7 +78,7 @@ class TacviewServer:
                                                       f"failed: {exc}") from None
         self._server.listen(8)
         self._server.setblocking(False)
-        self._hello = MAGIC + host_name.encode("utf-8") + b"\n\0"
+        self._hello = MAGIC + b"redcrl-jsbsim\n\0"
         self._hash = None if password is None else password_hash(password)
         self._max = max_buffer_bytes
         self._viewers: list[_Viewer] = []
