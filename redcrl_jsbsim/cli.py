@@ -34,6 +34,12 @@ def process_entry(main: Callable[[], int]) -> Callable[[], NoReturn]:
     return run
 
 
+def bad_input(exc: ConfigError) -> int:
+    """Print bad input's one line (``error: SOURCE: FIELD: expected``) on stderr; return its exit status, 2."""
+    print(f"error: {exc}", file=sys.stderr)
+    return 2
+
+
 def describe_os_error(exc: OSError) -> str:
     """``FILE: what went wrong`` of a failed read or write (the file first, as in every error line)."""
     where = f"{exc.filename}: " if exc.filename is not None else ""

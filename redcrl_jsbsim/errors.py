@@ -1,9 +1,9 @@
 """The errors a user sees as one line, never as a traceback.
 
 :class:`ConfigError` is every configuration or input problem: callers (CLIs)
-catch it, print its message and exit with status 2; the message always names
-the source (file), the field and what was expected, so the user can fix the
-input without reading our code. :class:`WorkerFailure` is worker processes that
+catch it, print its message and exit with status 2 (:func:`redcrl_jsbsim.cli.bad_input`);
+the message always names the source (file), the field and what was expected, so the
+user can fix the input without reading our code. :class:`WorkerFailure` is worker processes that
 kept dying (status 1): the work is sound, the machine or a native library is not.
 """
 

@@ -19,7 +19,7 @@ import os
 import sys
 
 from redcrl_jsbsim import stopping
-from redcrl_jsbsim.cli import add_version, describe_os_error, process_entry
+from redcrl_jsbsim.cli import add_version, bad_input, describe_os_error, process_entry
 from redcrl_jsbsim.commands.live_options import add_tacview_arguments, check_tacview_arguments, open_tacview
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.export.acmi import TEXT_SUFFIX, ZIP_SUFFIX, write_acmi
@@ -131,8 +131,7 @@ def main(argv: list[str] | None = None, prog: str | None = None) -> int:
     try:
         return run(args)
     except ConfigError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+        return bad_input(exc)
     except KeyboardInterrupt as exc:
         print("interrupted", file=sys.stderr)
         return stopping.exit_status(exc)

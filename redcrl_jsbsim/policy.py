@@ -29,7 +29,7 @@ from redcrl_jsbsim.agent.agent import Agent, resolve_device
 from redcrl_jsbsim.agent.checkpoint import (CHECKPOINT_FILE, POLICY_FORMAT, best_or_resolved, load_checkpoint,
                                             write_checkpoint)
 from redcrl_jsbsim.atomic import write_atomically
-from redcrl_jsbsim.cli import add_version
+from redcrl_jsbsim.cli import add_version, bad_input
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.validate import check_output_file
 from redcrl_jsbsim.scenario import load_scenario
@@ -117,8 +117,7 @@ def main(argv: list[str] | None = None) -> int:
         check_output_file(args.out, "out")
         card = export_policy(args.checkpoint, args.out, args.for_scenario)
     except ConfigError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+        return bad_input(exc)
     print(f"wrote {args.out} ({args.out.stat().st_size / 1024:.0f} kB): " +
           ", ".join(f"{k} {v}" for k, v in card.items()))
     return 0

@@ -27,7 +27,8 @@ import gymnasium as gym
 from redcrl_jsbsim import stopping
 from redcrl_jsbsim.agent.agent import Agent, resolve_device, set_cpu_threads
 from redcrl_jsbsim.atomic import write_atomically
-from redcrl_jsbsim.cli import add_version, non_negative_int, positive_float, positive_int, process_entry, seed
+from redcrl_jsbsim.cli import (add_version, bad_input, non_negative_int, positive_float, positive_int, process_entry,
+                              seed)
 from redcrl_jsbsim.commands.live_options import add_tacview_arguments, check_tacview_arguments, open_tacview
 from redcrl_jsbsim.env import contract
 from redcrl_jsbsim.errors import ConfigError, WorkerFailure
@@ -274,8 +275,7 @@ def main(argv: list[str] | None = None) -> int:
         for result in episodes(args, env, policy, observers)(reset_options(args), "evaluate"):
             results.append(result)
     except ConfigError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+        return bad_input(exc)
     except WorkerFailure as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1

@@ -20,7 +20,7 @@ import sys
 from typing import Any
 
 from redcrl_jsbsim import stopping
-from redcrl_jsbsim.cli import add_version, non_negative_int, positive_float, process_entry, seed
+from redcrl_jsbsim.cli import add_version, bad_input, non_negative_int, positive_float, process_entry, seed
 from redcrl_jsbsim.commands.live_options import (add_security_arguments, add_tacview_arguments,
                                                  check_tacview_arguments, link_security, open_tacview)
 from redcrl_jsbsim.errors import ConfigError
@@ -134,8 +134,7 @@ def main(argv: list[str] | None = None) -> int:
         args = build_parser().parse_args(argv)
         return fly(args)
     except ConfigError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+        return bad_input(exc)
     except KeyboardInterrupt as exc:
         print("stopped", file=sys.stderr)
         return stopping.exit_status(exc)

@@ -30,7 +30,7 @@ from redcrl_jsbsim.agent.agent import resolve_device
 from redcrl_jsbsim.agent.checkpoint import load_checkpoint
 from redcrl_jsbsim.agent.config import apply_overrides
 from redcrl_jsbsim.agent.presets import PRESETS, make_config
-from redcrl_jsbsim.cli import add_version, non_negative_int, positive_float, positive_int, process_entry
+from redcrl_jsbsim.cli import add_version, bad_input, non_negative_int, positive_float, positive_int, process_entry
 from redcrl_jsbsim.commands.rollout_options import (
     BACKENDS, add_worker_arguments, backend_session, check_worker_arguments)
 from redcrl_jsbsim.commands.train import parse_set
@@ -221,8 +221,7 @@ def main(argv: list[str] | None = None) -> int:
             launcher.fits(args)
             text = sweep(args, seeds)
     except ConfigError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+        return bad_input(exc)
     except KeyboardInterrupt as exc:
         print(f"interrupted; run the same command again to resume the sweep in {args.out}", file=sys.stderr)
         return stopping.exit_status(exc)

@@ -30,8 +30,8 @@ from redcrl_jsbsim.agent.checkpoint import BEST_FILE, load_checkpoint
 from redcrl_jsbsim.agent.config import AgentConfig, apply_overrides, fill_absent
 from redcrl_jsbsim.agent.presets import PRESETS, make_config
 from redcrl_jsbsim.atomic import remove_stale_temps
-from redcrl_jsbsim.cli import (add_version, describe_os_error, non_negative_int, positive_float, positive_int,
-                              process_entry, seed)
+from redcrl_jsbsim.cli import (add_version, bad_input, describe_os_error, non_negative_int, positive_float,
+                              positive_int, process_entry, seed)
 from redcrl_jsbsim.commands.rollout_options import (
     add_rollout_arguments, attach_observers, backend_session, check_rollout_arguments, open_feed, open_validator,
 )
@@ -253,8 +253,7 @@ def main(argv: list[str] | None = None) -> int:
         check_rollout_arguments(args)
         session = backend_session(args)
     except ConfigError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+        return bad_input(exc)
     with session, contextlib.ExitStack() as held:
         return _train(args, held)
 
@@ -263,8 +262,7 @@ def _train(args: argparse.Namespace, held: contextlib.ExitStack) -> int:
     try:
         trainer, run_dir, episodes = _resumed_run(args, held) if args.resume else _new_run(args, held)
     except ConfigError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+        return bad_input(exc)
     except OSError as exc:  # writing config.yaml, episodes.csv or the TensorBoard log failed
         print(f"error: {describe_os_error(exc)}", file=sys.stderr)
         return 1
@@ -280,8 +278,7 @@ def _train(args: argparse.Namespace, held: contextlib.ExitStack) -> int:
                            feed=feed, validator=open_validator(trainer, args))
         finished = True
     except ConfigError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+        return bad_input(exc)
     except (WorkerFailure, OSError) as exc:  # workers that kept dying; a write that failed (a full disk, ...)
         kept = run_dir.checkpoint_file.exists() or args.resume
         what = describe_os_error(exc) if isinstance(exc, OSError) else exc

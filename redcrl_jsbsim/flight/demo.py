@@ -10,12 +10,11 @@ how well altitude and airspeed were held over the whole flight.
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
 import numpy as np
 
-from redcrl_jsbsim.cli import add_version
+from redcrl_jsbsim.cli import add_version, bad_input
 from redcrl_jsbsim.errors import ConfigError
 from redcrl_jsbsim.flight.aircraft import available_aircraft
 from redcrl_jsbsim.flight.core import FlightCore
@@ -54,8 +53,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         demo(args.aircraft, args.out)
     except ConfigError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+        return bad_input(exc)
     return 0
 
 
