@@ -47,6 +47,10 @@ class RunRecord(NamedTuple):
     metrics: TrainingMetrics
     window: int
     csr: float
+    minutes: float
+    """Training wall time at the end of the last episode."""
+    updates: int
+    """Learner updates by the end of the last episode."""
 
 
 def read_run(path: str | Path) -> RunRecord:
@@ -72,7 +76,7 @@ def read_run(path: str | Path) -> RunRecord:
     window, csr = int(config.get("dsr_window", 50)), float(config.get("csr", 0.8))
     metrics = training_metrics(successes, window, csr, wall_s, updates)
     return RunRecord(run.path, config["algo"], int(config.get("seed", 0)), str(config.get("scenario", "")),
-                     successes, stage_dsr, stages, metrics, window, csr)
+                     successes, stage_dsr, stages, metrics, window, csr, wall_s[-1] / 60.0, updates[-1])
 
 
 def group_by_algo(runs: Sequence[RunRecord]) -> dict[str, list[RunRecord]]:

@@ -52,7 +52,8 @@ def _metric(runs: Sequence[TrainingMetrics], field: str) -> Aggregate:
     return aggregate([getattr(r, field) for r in runs])
 
 
-def _markdown(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
+def markdown(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
+    """A markdown table of ``header`` and ``rows`` (cells as given)."""
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     lines += ["| " + " | ".join(row) + " |" for row in rows]
     return "\n".join(lines) + "\n"
@@ -79,7 +80,7 @@ def training_table(
         rows.append(["AIT"] + [_cell(aggregate(list(ait_ms.get(label, []))), ait) for label in labels])
     rows.append(["seeds"] + [str(len(runs[label])) for label in labels])
     rows.append(["episodes"] + [_cell(_metric(runs[label], "episodes"), _number(0)) for label in labels])
-    return _markdown(["", *labels], rows)
+    return markdown(["", *labels], rows)
 
 
 def sr_table(success_rates: Mapping[str, Sequence[float]], episodes: int | None = None) -> str:
@@ -87,7 +88,7 @@ def sr_table(success_rates: Mapping[str, Sequence[float]], episodes: int | None 
     _require(success_rates, "sr_table")
     labels = list(success_rates)
     title = f"SR ({episodes} test episodes)" if episodes else "SR"
-    return _markdown(["", *labels], [[title] + [_cell(aggregate(list(success_rates[k])), _rate) for k in labels]])
+    return markdown(["", *labels], [[title] + [_cell(aggregate(list(success_rates[k])), _rate) for k in labels]])
 
 
 class AblationCase(NamedTuple):
@@ -107,4 +108,4 @@ def ablation_table(cases: Sequence[AblationCase]) -> str:
     for number, case in enumerate(cases, start=1):
         cells = [_cell(_metric(case.runs, field), fmt, converged) for _, field, fmt, converged in columns]
         rows.append([str(number), case.label, "✓" if case.blpn else "×", "✓" if case.amfer else "×", *cells])
-    return _markdown(["NO.", "configuration", "BLPN", "AMFER", *(title for title, *_ in columns)], rows)
+    return markdown(["NO.", "configuration", "BLPN", "AMFER", *(title for title, *_ in columns)], rows)
