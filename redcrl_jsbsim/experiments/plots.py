@@ -1,4 +1,5 @@
-"""DSR against training episode for several runs (the paper's Fig. 11), and SR along one evaluation axis.
+"""DSR against training episode for several runs (the paper's Fig. 11), SR along one evaluation axis, and the
+test SR of every run beside the scripted guidance's.
 
 Drawn with matplotlib's object API on an Agg canvas (headless, leaves pyplot's
 global state alone) and written atomically.
@@ -13,9 +14,12 @@ from typing import Any, BinaryIO
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
 
 from redcrl_jsbsim.agent.curriculum import CSR
 from redcrl_jsbsim.atomic import write_atomically
+from redcrl_jsbsim.episodes.evaluation import EvaluationSummary, wilson_interval
 from redcrl_jsbsim.errors import ConfigError
 
 DSRRuns = Mapping[str, np.ndarray | Sequence[np.ndarray]]
@@ -84,6 +88,44 @@ def plot_axis(series: Mapping[str, Mapping[Any, Any]], axis: str, path: str | Pa
     ax.set_ylim(0.0, 1.02)
     ax.grid(True, alpha=0.3)
     ax.legend(loc="lower left", fontsize=8)
+    return _write_png(fig, path)
+
+
+def plot_per_run(runs: Sequence[tuple[str, str]], tests: Mapping[str, Sequence[EvaluationSummary]],
+                 scripted: Mapping[str, EvaluationSummary], path: str | Path) -> Path:
+    """Test SR per run as bars with their 95 % intervals, one group per test scenario, a colour per preset, the
+    scripted guidance on the same seeds a dashed line across its group.
+
+    ``runs``: (preset, run label) per run; ``tests`` maps a scenario to the runs' summaries in that order,
+    ``scripted`` to the scripted guidance's."""
+    fig = Figure(figsize=(max(6.4, 1.5 + 0.4 * len(runs) * len(tests)), 4.4), dpi=120, layout="constrained")
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
+    colours = {preset: f"C{i}" for i, preset in enumerate(dict.fromkeys(p for p, _ in runs))}
+    width = 0.8 / len(runs)
+    ticks: list[float] = []
+    for group, (scenario, summaries) in enumerate(tests.items()):
+        x = group + (np.arange(len(runs)) - (len(runs) - 1) / 2) * width
+        sr = np.array([s.success_rate for s in summaries])
+        low, high = np.array([wilson_interval(s.successes, s.episodes) for s in summaries]).T
+        ax.bar(x, sr, width * 0.85, yerr=[sr - low, high - sr], capsize=2, ecolor="0.3",
+               color=[colours[p] for p, _ in runs])
+        for xi, rate, top in zip(x, sr, high):
+            ax.text(xi, top + 0.01, f"{rate:.0%}", ha="center", va="bottom", fontsize=7)
+        line = scripted[scenario].success_rate
+        ax.hlines(line, x[0] - width / 2, x[-1] + width / 2, colors="black", linestyles="--", linewidth=1.2)
+        ticks += list(x)
+    ax.set_xticks(ticks, [label for _ in tests for _, label in runs], fontsize=7)
+    groups = ax.secondary_xaxis("bottom")
+    groups.set_xticks(range(len(tests)), [f"\n\n{name}: {s[0].episodes} episodes, scripted guidance "
+                                             f"{scripted[name].success_rate:.0%}" for name, s in tests.items()])
+    groups.tick_params(length=0)
+    ax.set_ylabel("test SR (95 % interval)")
+    ax.set_ylim(0.0, 1.1)
+    ax.grid(True, axis="y", alpha=0.3)
+    handles = [Patch(color=c, label=p) for p, c in colours.items()]
+    fig.legend(handles=[*handles, Line2D([], [], color="black", linestyle="--", label="scripted guidance")],
+               loc="outside upper center", fontsize=8, ncols=len(handles) + 1)
     return _write_png(fig, path)
 
 
