@@ -5,6 +5,7 @@
     python evaluate.py --checkpoint RUN_DIR --scenario lrgde_default --threat-sweep 5..10   # paper Table 4
     python evaluate.py --scenario lrgde_quick --sweep atmosphere.wind.speed_mps=0,10,20,30   # one scenario key
     python evaluate.py --runs runs/redcrl_* runs/td3_* --test-episodes 100   # Tables 2, 3, 5 + DSR plot
+    python evaluate.py --runs runs/redcrl_* --per-run --workers 2 --out DIR  # every run's LT, best policy, test SR
 
 Episode i uses seed ``--seed + i``. Bad input (a broken scenario file, an
 unknown aircraft, ...) prints ``error: <file>: <field>: <expected>`` and exits
@@ -41,6 +42,7 @@ from redcrl_jsbsim.episodes.parallel_eval import iter_parallel_episodes
 from redcrl_jsbsim.episodes.rollout import env_for
 from redcrl_jsbsim.experiments.axis import axis_json, axis_table, parse_axis, parse_range, scenario_axis, threat_axis
 from redcrl_jsbsim.experiments.comparison import write_comparison
+from redcrl_jsbsim.experiments.per_run import TEST_SCENARIOS, HeldOutPlay, write_per_run
 from redcrl_jsbsim.experiments.plots import plot_axis
 from redcrl_jsbsim.scenario.schema import MAX_THREATS
 from redcrl_jsbsim.validate import MAX_SEED, check_output_dir
@@ -64,10 +66,20 @@ def build_parser() -> argparse.ArgumentParser:
                              "atmosphere.wind.speed_mps=0,10,20 (with --out: sweep_KEY.md / .json / .png)")
     parser.add_argument("--runs", nargs="+", metavar="RUN_DIR", default=None,
                         help="compare training runs instead: Tables 2 and 5, DSR plot (and Table 3 with --test-episodes)")
-    parser.add_argument("--test-episodes", type=non_negative_int, default=0, metavar="N",
-                        help="with --runs: test each run's checkpoint on N episodes for Table 3 and AIT (default: 0)")
+    parser.add_argument("--per-run", action="store_true",
+                        help="with --runs: one row per run instead (DIR/per_run.md and per_run.png): its LT, the "
+                             "policy it hands over (its best validated one, else its latest checkpoint) and that "
+                             "policy's test SR on each --test-scenarios scenario, seeds 1000.., beside the scripted "
+                             "guidance on the same seeds; evaluations are kept in RUN_DIR/tests/ and reused")
+    parser.add_argument("--test-episodes", type=non_negative_int, default=None, metavar="N",
+                        help="with --runs: test each run's checkpoint on N episodes for Table 3 and AIT (default: "
+                             "0); with --per-run: the test episodes per policy and scenario, N >= 1 (default: 100)")
+    parser.add_argument("--test-scenarios", nargs="+", metavar="SCENARIO", default=None,
+                        help="with --per-run: the scenarios the policies are tested on (default: "
+                             f"{' '.join(TEST_SCENARIOS)})")
     parser.add_argument("--out", metavar="DIR", default=None,
-                        help="where --runs writes its tables and plot (default: runs/comparison), "
+                        help="where --runs writes its tables and plot (default: runs/comparison; with --per-run "
+                             "also the scripted guidance's evaluations, in DIR/tests/), "
                              "--threat-sweep / --sweep their tables and a plain evaluation its episodes.csv and "
                              "summary.json (only when given)")
     parser.add_argument("--scenario", default="lrgde_default",
@@ -85,7 +97,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_tacview_arguments(parser)
     parser.add_argument("--workers", type=non_negative_int, default=0, metavar="N",
                         help="play the episodes on N processes (same seeds, same results, same order as 0, the "
-                             "default: in this process)")
+                             "default: in this process); with --per-run each test evaluation's")
     parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     return add_version(parser)
 
@@ -168,9 +180,13 @@ def out_dir(args: argparse.Namespace) -> Path:
 
 
 def compare_runs(args: argparse.Namespace) -> int:
-    """--runs: the paper's tables and DSR plot from training run directories."""
-    text, md, png = write_comparison(args.runs, out_dir(args), args.test_episodes, resolve_device(args.device),
-                                     progress=not args.no_progress)
+    """--runs: the paper's tables and DSR plot from training run directories (--per-run: the per-run table)."""
+    if args.per_run:
+        text, md, png = write_per_run(args.runs, out_dir(args), held_out_play(args), args.test_episodes,
+                                      args.test_scenarios or TEST_SCENARIOS)
+    else:
+            text, md, png = write_comparison(args.runs, out_dir(args), args.test_episodes, resolve_device(args.device),
+                                         progress=not args.no_progress)
     print(text)
     print(f"wrote {md} and {png}")
     return 0
@@ -188,6 +204,34 @@ def episodes(args: argparse.Namespace, env: gym.Env, policy: Policy, observers: 
     return lambda options, desc: with_progress(
         iter_parallel_episodes(*make, args.episodes, args.seed, options, args.workers, make_observers=record),
         args.episodes, progress, desc)
+
+
+def held_out_play(args: argparse.Namespace) -> HeldOutPlay:
+    """--per-run's test evaluations, each played as a plain evaluation of ``--policy checkpoint --checkpoint FILE``
+    (or ``--policy scripted``) plays it: the same policies, ``--device`` and ``--workers``."""
+    def play(checkpoint: Path | None, scenario: str, seeds: range, desc: str) -> Iterator[EpisodeResult]:
+        one = argparse.Namespace(**{**vars(args), "policy": "scripted" if checkpoint is None else "checkpoint",
+                                    "checkpoint": None if checkpoint is None else str(checkpoint),
+                                    "scenario": scenario, "episodes": len(seeds), "seed": seeds.start,
+                                    "aircraft": None, "n_threats": None, "r_det_m": None})
+        env = env_from_args(one)
+        try:
+            yield from episodes(one, env, make_policy(one, env))({}, desc)
+        finally:
+            env.close()
+    return play
+
+
+def check_per_run(args: argparse.Namespace) -> None:
+    """--per-run's flags: with --runs, N >= 1; --test-scenarios only with it."""
+    if args.per_run and not args.runs:
+        raise ConfigError(None, "--per-run", "--runs RUN_DIR... (it tabulates training runs)")
+    if args.test_scenarios is not None and not args.per_run:
+        raise ConfigError(None, "--test-scenarios", "--per-run (the scenarios of its test evaluations)")
+    if args.test_episodes is None:
+        args.test_episodes = 100 if args.per_run else 0
+    if args.per_run and args.test_episodes < 1:
+        raise ConfigError(None, "--test-episodes", f"at least 1 with --per-run, got {args.test_episodes}")
 
 
 def check_workers(args: argparse.Namespace) -> None:
@@ -241,6 +285,7 @@ def check_arguments(args: argparse.Namespace) -> None:
         raise ConfigError(None, "--n-threats", f"an integer 0..{MAX_THREATS}, got {args.n_threats}")
     if args.seed + args.episodes - 1 > MAX_SEED:
         raise ConfigError(None, "--seed", f"seeds up to {MAX_SEED} for all {args.episodes} episodes, got {args.seed}")
+    check_per_run(args)
     if args.runs or args.out:
         check_output_dir(out_dir(args), "--out")
     if args.record is not None:
