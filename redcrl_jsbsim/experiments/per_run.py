@@ -54,10 +54,9 @@ seed order (``evaluate.py`` plays them as a plain evaluation: here or on ``--wor
 
 
 class HeldOutTest(NamedTuple):
-    """One test evaluation: its summary, the folder that keeps it and whether it was reused from there."""
+    """One test evaluation: its summary, and whether it was reused from where it was kept."""
 
     summary: EvaluationSummary
-    folder: Path
     reused: bool
 
 
@@ -75,6 +74,7 @@ def acting_policy(run: RunRecord) -> ActingPolicy:
 
 
 def file_sha256(path: Path) -> str:
+    """The SHA-256 of a file's bytes (what a kept evaluation's policy is known by)."""
     with open(path, "rb") as f:
         return hashlib.file_digest(f, "sha256").hexdigest()
 
@@ -96,10 +96,10 @@ def held_out_test(folder: Path, about: dict[str, Any], play: Callable[[], Iterab
     """The evaluation kept in ``folder`` if it matches ``about``, else ``play()``'s, kept there."""
     kept = _kept(folder, about)
     if kept is not None:
-        return HeldOutTest(kept, folder, True)
+        return HeldOutTest(kept, True)
     results = list(play())
     write_evaluation(folder, results, about)
-    return HeldOutTest(summarize(results), folder, False)
+    return HeldOutTest(summarize(results), False)
 
 
 def load_test_scenarios(names: Sequence[str]) -> dict[str, tuple[str, Scenario]]:

@@ -37,6 +37,7 @@ class PerRun(NamedTuple):
 
 
 def percent(rate: float) -> str:
+    """``92 %``: a rate in [0, 1] as a whole percentage."""
     return f"{rate * 100:.0f} %"
 
 
