@@ -185,7 +185,7 @@ def compare_runs(args: argparse.Namespace) -> int:
         text, md, png = write_per_run(args.runs, out_dir(args), held_out_play(args), args.test_episodes,
                                       args.test_scenarios or TEST_SCENARIOS)
     else:
-            text, md, png = write_comparison(args.runs, out_dir(args), args.test_episodes, resolve_device(args.device),
+        text, md, png = write_comparison(args.runs, out_dir(args), args.test_episodes, resolve_device(args.device),
                                          progress=not args.no_progress)
     print(text)
     print(f"wrote {md} and {png}")
