@@ -117,7 +117,7 @@ def plot_per_run(runs: Sequence[tuple[str, str]], tests: Mapping[str, Sequence[E
         ticks += list(x)
     ax.set_xticks(ticks, [label for _ in tests for _, label in runs], fontsize=7)
     groups = ax.secondary_xaxis("bottom")
-    groups.set_xticks(range(len(tests)), [f"\n\n{name}: {s[0].episodes} episodes, scripted guidance "
+    groups.set_xticks(range(len(tests)), [f"\n\n{name}, {s[0].episodes} episodes\nscripted guidance "
                                              f"{scripted[name].success_rate:.0%}" for name, s in tests.items()])
     groups.tick_params(length=0)
     ax.set_ylabel("test SR (95 % interval)")
