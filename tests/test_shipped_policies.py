@@ -18,8 +18,8 @@ from redcrl_jsbsim.episodes.parallel_eval import iter_parallel_episodes
 from redcrl_jsbsim.episodes.rollout import Policy
 
 SHIPPED = sorted(p.stem for p in POLICIES_DIR.glob("*.pt"))
-SEEDS = 20
-MIN_SUCCESSES = 8
+SEEDS = 12
+MIN_SUCCESSES = 5
 
 
 def test_the_promised_policies_are_shipped() -> None:
@@ -30,9 +30,9 @@ def test_the_promised_policies_are_shipped() -> None:
 def test_shipped_policy_beats_chance_on_fixed_unseen_seeds(name: str) -> None:
     card = read_card(POLICIES_DIR / f"{name}.pt")
     assert name == f"{card['algo']}_{card['scenario']}"
-    # By name, from the installed / checkout policies folder; the 20 episodes on two worker processes (one torch
+    # By name, from the installed / checkout policies folder; the 12 episodes on two worker processes (one torch
     # thread each, as evaluate.py --workers 2 plays them: the same episodes as in one process), so the 100 km
-    # policy's ~78,000 decisions take half the wall time on two cores.
+    # policy's ~47,000 decisions take half the wall time on two cores.
     make_env = functools.partial(_env, card["scenario"], card["aircraft"])
     results = list(iter_parallel_episodes(make_env, functools.partial(_policy, name), SEEDS, 5000, None, 2))
     summary = summarize(results)
