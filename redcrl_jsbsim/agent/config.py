@@ -199,6 +199,20 @@ class AgentConfig:
     """Polyak rate of an averaged (EMA) actor, updated after every actor step: ema <- (1 - tau) ema + tau actor;
     when on it is the actor of validation, policy export and evaluation (training still acts with the
     online actor). 0 = off."""
+    reselect_top: int = 3
+    """At the end of the run the this many best validations' snapshots (kept as ckpt/candidates/) play again on
+    fresh seeds, ``reselect_episodes`` on the training scenario and ``reselect_scenario_episodes`` on each of
+    ``reselect_scenarios``; the one with the highest mean SR over these scenarios becomes the best policy
+    (ties: the better first-stage validation). Re-validating removes the winner's curse of picking the best of
+    many validations, and the second scenario selects for transfer. 0 = off (the best validation is kept)."""
+    reselect_episodes: int = 100
+    """Re-validation episodes per candidate on the training scenario, seeds ``reselect_seed`` ..."""
+    reselect_scenarios: tuple[str, ...] = ("lrgde_default",)
+    """Further scenarios (names or files) each candidate plays at the end; () = the training scenario only."""
+    reselect_scenario_episodes: int = 30
+    """Re-validation episodes per candidate on each of ``reselect_scenarios``, seeds ``reselect_seed`` ..."""
+    reselect_seed: int = 3500
+    """First re-validation seed: inside 3000..3999 and apart from the validation seeds."""
 
     @property
     def window(self) -> int:
@@ -293,7 +307,8 @@ INT_RANGES: dict[str, tuple[int, int]] = {
     "rescore_every": (0, _BIG), "learning_starts": (0, _BIG), "noise_reset_every": (0, _BIG),
     "validate_every": (0, 10**6), "validation_episodes": (1, len(VALIDATION_SEEDS)),
     "validation_seed": (VALIDATION_SEEDS.start, VALIDATION_SEEDS.stop - 1),
-    "patience": (0, 10**6),
+    "patience": (0, 10**6), "reselect_top": (0, 100), "reselect_episodes": (1, 500),
+    "reselect_scenario_episodes": (1, 500), "reselect_seed": (VALIDATION_SEEDS.start, VALIDATION_SEEDS.stop - 1),
 }
 #: Float fields: (low, high, low is exclusive). All must be finite.
 FLOAT_RANGES: dict[str, tuple[float, float, bool]] = {
@@ -314,9 +329,9 @@ RULES: dict[str, str] = {
     "mfte_weights": "three weights 0..1000 with a positive sum",
 }
 ABSENT_BEFORE_VALIDATION = {"validate_every": 0, "validation_episodes": 50, "validation_seed": 3000,
-                            "early_stop_sr": None, "patience": 0, "actor_ema_tau": 0.0}
+                            "early_stop_sr": None, "patience": 0, "actor_ema_tau": 0.0, "reselect_top": 0}
 """What a configuration written before these keys existed (an older run's checkpoint or config.yaml) means:
-no validation, no EMA actor -- so such a run resumes as it started."""
+no validation, no EMA actor, no re-validation at the end -- so such a run resumes as it started."""
 
 
 def fill_absent(mapping: dict[str, Any]) -> dict[str, Any]:
@@ -348,6 +363,19 @@ def physical_memory_bytes() -> int:
         return 0
 
 
+def _check_seed_span(config: AgentConfig, count: str, source: str | Path | None) -> None:
+    """Re-validation seeds ``reselect_seed`` .. + ``count`` - 1 inside 3000..3999 and apart from validation's."""
+    first, last = config.reselect_seed, config.reselect_seed + getattr(config, count) - 1
+    if last >= VALIDATION_SEEDS.stop:
+        raise ConfigError(source, count, f"at most {VALIDATION_SEEDS.stop - first} from reselect_seed {first} "
+                          f"(validation seeds lie in {VALIDATION_SEEDS.start}..{VALIDATION_SEEDS.stop - 1}), "
+                          f"got {getattr(config, count)}")
+    if first < config.validation_seed + config.validation_episodes and config.validation_seed <= last:
+        raise ConfigError(source, "reselect_seed", f"re-validation seeds apart from the validation seeds "
+                          f"{config.validation_seed}..{config.validation_seed + config.validation_episodes - 1}, "
+                          f"got {first}..{last}")
+
+
 def validate(config: AgentConfig, source: str | Path | None = None) -> None:
     """Ranges and combinations that would otherwise fail deep inside torch or the loop."""
     for name, (low, high) in INT_RANGES.items():
@@ -368,6 +396,9 @@ def validate(config: AgentConfig, source: str | Path | None = None) -> None:
         raise ConfigError(source, "validation_episodes", f"at most {last + 1 - config.validation_seed} from "
                           f"validation_seed {config.validation_seed} (validation seeds lie in "
                           f"{VALIDATION_SEEDS.start}..{last}), got {config.validation_episodes}")
+    if config.reselect_top:
+        for count in ("reselect_episodes", "reselect_scenario_episodes"):
+            _check_seed_span(config, count, source)
     if not config.validate_every and (config.early_stop_sr is not None or config.patience):
         raise ConfigError(source, "early_stop_sr" if config.early_stop_sr is not None else "patience",
                           "left unset with validate_every 0 (early stopping decides on validations)")

@@ -111,6 +111,13 @@ def open_validator(trainer: Trainer, args: argparse.Namespace) -> Validator | No
     return BACKENDS[args.backend].validator(trainer.config, args.workers, tqdm.write)
 
 
+def open_reselector(trainer: Trainer, args: argparse.Namespace) -> Validator | None:
+    """Where the run's re-validation at its end plays: as :func:`open_validator`, with the learner's core free."""
+    if not (trainer.config.validate_every and trainer.config.reselect_top):
+        return None
+    return BACKENDS[args.backend].validator(trainer.config, args.workers, tqdm.write, True)
+
+
 def _check_local(args: argparse.Namespace) -> None:
     if args.ray_address is not None:
         raise ConfigError(None, "--ray-address", "given with --backend ray only")
@@ -129,7 +136,8 @@ class Backend(NamedTuple):
     check: Callable[[argparse.Namespace], None]
     session: Callable[[argparse.Namespace], ContextManager[object]]
     pool: Callable[[argparse.Namespace], PoolFactory]
-    validator: Callable[[AgentConfig, int, Callable[[str], None]], Validator]
+    validator: Callable[..., Validator]
+    """(config, rollout workers, report, learner_idle=False): where validations play."""
     local: bool
     run_flags: Callable[[argparse.Namespace], list[str]]
 

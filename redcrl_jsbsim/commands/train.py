@@ -33,8 +33,10 @@ from redcrl_jsbsim.atomic import remove_stale_temps
 from redcrl_jsbsim.cli import (add_version, bad_input, describe_os_error, non_negative_int, positive_float,
                               positive_int, process_entry, seed)
 from redcrl_jsbsim.commands.rollout_options import (
-    add_rollout_arguments, attach_observers, backend_session, check_rollout_arguments, open_feed, open_validator,
+    add_rollout_arguments, attach_observers, backend_session, check_rollout_arguments, open_feed, open_reselector,
+    open_validator,
 )
+from redcrl_jsbsim.env.make import env_for
 from redcrl_jsbsim.errors import ConfigError, WorkerFailure
 from redcrl_jsbsim.paths import CONFIGS_DIR, RUNS_DIR, named_file
 from redcrl_jsbsim.experiments.metrics import training_metrics
@@ -171,6 +173,7 @@ def _new_run(args: argparse.Namespace, held: contextlib.ExitStack) -> tuple[Trai
         check_new_run_dir(path)  # before the env is built: a bad --run-dir costs nothing
     trainer = Trainer(config, run["scenario"], run["seed"], device)
     try:
+        check_reselect_scenarios(trainer.config, trainer.agent.obs_dim, args.config)
         _warm_start(trainer, run)
         path = path or default_run_dir(RUNS_DIR, config.algo, trainer.adapter.name, run["seed"])
         check_new_run_dir(path)
@@ -184,6 +187,22 @@ def _new_run(args: argparse.Namespace, held: contextlib.ExitStack) -> tuple[Trai
         trainer.close()
         raise
     return trainer, run_dir, int(run["episodes"])
+
+
+def check_reselect_scenarios(config: AgentConfig, obs_dim: int, source: Path | None) -> None:
+    """Each of ``reselect_scenarios`` loads and observes what the run's agent reads (ConfigError otherwise)."""
+    if not (config.validate_every and config.reselect_top):
+        return
+    for name in config.reselect_scenarios:
+        try:
+            env = env_for(name)
+        except ConfigError as exc:
+            raise ConfigError(source, "reselect_scenarios", f"scenario names or files, got {name!r} ({exc})") from None
+        shape = env.observation_space.shape
+        env.close()
+        if shape != (obs_dim,):
+            raise ConfigError(source, "reselect_scenarios", f"scenarios with the training scenario's {obs_dim} "
+                              f"observations, got {name!r} with {shape}")
 
 
 def _warm_start(trainer: Trainer, run: dict[str, Any]) -> None:
@@ -275,7 +294,8 @@ def _train(args: argparse.Namespace, held: contextlib.ExitStack) -> int:
         max_wall_s = None if args.max_minutes is None else 60.0 * args.max_minutes
         with open_feed(trainer, run_dir, args) as feed:
             status = train(trainer, run_dir, episodes, progress=not args.no_progress, max_wall_s=max_wall_s,
-                           feed=feed, validator=open_validator(trainer, args))
+                           feed=feed, validator=open_validator(trainer, args),
+                           reselector=open_reselector(trainer, args))
         finished = True
     except ConfigError as exc:
         return bad_input(exc)

@@ -249,8 +249,9 @@ class RayPool:
             self._owns = False
 
 
-def ray_validator(config: AgentConfig, workers: int, report: Callable[[str], None]) -> Validator:
-    """Evaluation actors on the cluster's CPUs left by the learner and the ``workers`` rollout actors, or the
-    learner's process when none is left."""
+def ray_validator(config: AgentConfig, workers: int, report: Callable[[str], None],
+                  learner_idle: bool = False) -> Validator:
+    """Evaluation actors on the cluster's CPUs left by the learner and the ``workers`` rollout actors (and the learner's
+    CPU once training is over: ``learner_idle``), or the learner's process when none is left."""
     return pool_validator(config, workers, report, int(_ray().cluster_resources().get("CPU", 0)), RayPool,
-                          ("Ray actor of one CPU", "Ray actors of one CPU"))
+                          ("Ray actor of one CPU", "Ray actors of one CPU"), learner_idle)

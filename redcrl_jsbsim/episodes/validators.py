@@ -38,12 +38,15 @@ class ValidationJob(NamedTuple):
     episodes: int
 
 
-def validation_job(config: AgentConfig, scenario: str, agent_state: dict[str, Any]) -> ValidationJob:
-    """The validation of an agent snapshot (``Agent.state_dict()``): its acting actor (the EMA one when kept)."""
+def validation_job(config: AgentConfig, scenario: str, agent_state: dict[str, Any], seed: int | None = None,
+                   episodes: int | None = None) -> ValidationJob:
+    """The validation of an agent snapshot (``Agent.state_dict()``): its acting actor (the EMA one when kept), on
+    the config's validation seeds unless ``seed`` and ``episodes`` say otherwise (a re-validation)."""
     learner = agent_state["learner"]
     actor = learner.get("actor_ema", learner["actor"])
     return ValidationJob(config.to_dict(), scenario, {k: v.detach().cpu().numpy().copy() for k, v in actor.items()},
-                         config.validation_seed, config.validation_episodes)
+                         config.validation_seed if seed is None else seed,
+                         config.validation_episodes if episodes is None else episodes)
 
 
 def validation_policy(config: dict[str, Any], actor: dict[str, np.ndarray], env: gym.Env) -> Agent:
@@ -74,11 +77,13 @@ class InProcessValidator:
 
     def __init__(self) -> None:
         self._env: gym.Env | None = None
+        self._scenario = ""
         self._results: list[EpisodeResult] = []
 
     def start(self, job: ValidationJob) -> None:
-        if self._env is None:
-            self._env = env_for(job.scenario)
+        if self._env is None or self._scenario != job.scenario:
+            self.close()
+            self._env, self._scenario = env_for(job.scenario), job.scenario
         policy = validation_policy(job.config, job.actor, self._env)
         self._results = list(iter_episodes(self._env, policy, job.episodes, job.seed, progress=False))
 
@@ -152,16 +157,20 @@ def usable_cores() -> int:
 
 
 def pool_validator(config: AgentConfig, workers: int, report: Callable[[str], None], cores: int,
-                   make_pool: Callable[..., Any], units: tuple[str, str]) -> Validator:
+                   make_pool: Callable[..., Any], units: tuple[str, str], learner_idle: bool = False) -> Validator:
     """A :class:`PoolValidator` on the ``cores`` left by the learner and its ``workers`` rollout workers (at most
-    one per validation episode), or the learner's process when none is left."""
-    spare = cores - 1 - workers
+    one per validation episode), or the learner's process when none is left. ``learner_idle``: the run's
+    training is over (its re-validation), so the learner's core is free too (the rollout workers still hold
+    theirs: Ray actors keep their CPUs until the run closes them)."""
+    spare = cores - workers - (0 if learner_idle else 1)
     if spare < 1:
         return InProcessValidator()
-    return PoolValidator(min(spare, config.validation_episodes), report, make_pool, units)
+    episodes = max(config.validation_episodes, config.reselect_episodes) if learner_idle else config.validation_episodes
+    return PoolValidator(min(spare, episodes), report, make_pool, units)
 
 
-def local_validator(config: AgentConfig, workers: int, report: Callable[[str], None]) -> Validator:
+def local_validator(config: AgentConfig, workers: int, report: Callable[[str], None],
+                    learner_idle: bool = False) -> Validator:
     """Evaluation processes on this machine's cores left by the learner and its ``workers`` rollout workers."""
     return pool_validator(config, workers, report, usable_cores(), LocalPool,
-                          ("evaluation process", "evaluation processes"))
+                          ("evaluation process", "evaluation processes"), learner_idle)

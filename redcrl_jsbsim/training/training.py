@@ -313,12 +313,14 @@ class EpisodeFeed(Protocol):
 
 
 def train(trainer: Trainer, run: RunDir, episodes: int, progress: bool = True, max_wall_s: float | None = None,
-          feed: EpisodeFeed | None = None, validator: Validator | None = None) -> str:
+          feed: EpisodeFeed | None = None, validator: Validator | None = None,
+          reselector: Validator | None = None) -> str:
     """Train until ``episodes`` episodes in total, or until the run's training wall time (summed over resumes)
     reaches ``max_wall_s``, or until validation stops it early; returns "done", "out of time", "early stop" or
     "interrupted" (a checkpoint is written in all four). Episodes come from ``feed`` (rollout workers) or, by
     default, from the trainer itself; validations (``validate_every`` > 0) are played by ``validator``, by default
-    on this machine's spare cores (:func:`~redcrl_jsbsim.episodes.validators.local_validator`)."""
+    on this machine's spare cores (:func:`~redcrl_jsbsim.episodes.validators.local_validator`), and the
+    re-validation at the end (``reselect_top`` > 0) by ``reselector``, by default on all of this machine's cores."""
     feed = feed or trainer
     cfg = trainer.config
     events = EventLog(run.tb_dir)
@@ -363,6 +365,10 @@ def train(trainer: Trainer, run: RunDir, episodes: int, progress: bool = True, m
                 status = "early stop"
             elif validation is not None and status != "interrupted":
                 validation.finish(events)
+            if validation is not None and status != "interrupted":
+                validation.reselect(reselector or local_validator(cfg, 0, tqdm.write, learner_idle=True))
+                if trainer.stop_requested:
+                    status = "interrupted"
         trainer.save(run.checkpoint_file)
     finally:
         if validation is not None:

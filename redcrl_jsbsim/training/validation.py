@@ -19,6 +19,13 @@ The checkpoint keeps this bookkeeping and the snapshot of the validation in flig
 one again and continues exactly (validation.csv is cut back to the checkpoint's rows). The best files are only
 ever replaced by a better validation: after a crash they may hold a better one, from episodes played after
 the checkpoint, which a resumed run keeps unless it does better.
+
+Re-validation at the end (``reselect_top`` > 0): the snapshots of the ``reselect_top`` best validations are kept
+as ``ckpt/candidates/`` while the run goes on; once it ends (after its last validation, also after an early
+stop) each plays again on fresh seeds (``reselect_seed`` ..) of the training scenario and of every scenario in
+``reselect_scenarios``, on all cores the learner no longer needs, and the candidate with the highest mean SR over
+these scenarios becomes the best policy (``reselection.csv``; ties go to the better first-stage validation). The
+best files' ``validation`` record then carries a ``reselection`` section.
 """
 
 from __future__ import annotations
@@ -26,6 +33,7 @@ from __future__ import annotations
 import copy
 import math
 import time
+from pathlib import Path
 from typing import Any, Protocol
 
 from tqdm import tqdm
@@ -45,6 +53,8 @@ from redcrl_jsbsim.training.run_dir import RunDir
 from redcrl_jsbsim.training.tb_events import EventLog
 
 VALIDATION_CSV = "validation.csv"
+RESELECTION_CSV = "reselection.csv"
+CANDIDATES_DIR = "candidates"
 BEST_POLICY_FILE = "best_policy.pt"
 FAILURES = tuple(r for r in REASONS if r != "success")
 FIELDS = ("episode", "updates", "env_steps", "wall_s", "episodes", "successes", "sr", "sr_low", "sr_high",
@@ -53,6 +63,10 @@ FIELDS = ("episode", "updates", "env_steps", "wall_s", "episodes", "successes", 
 episodes per end reason; whether it became the best; the episode it was applied at; how long the learner waited
 for it (0 when it was done in time; in-process: all of it)."""
 TIMING_FIELDS = ("wall_s", "waited_s")
+RESELECTION_FIELDS = ("candidate_episode", "candidate_sr", "scenario", "seeds", "episodes", "successes", "sr",
+                      "sr_low", "sr_high", *FAILURES, "score", "chosen")
+"""reselection.csv: one row per candidate and scenario; ``score`` is the candidate's mean SR over the scenarios,
+``chosen`` 1 on the rows of the candidate that became the best policy."""
 
 
 def better(new: dict[str, Any], old: dict[str, Any] | None) -> bool:
@@ -64,6 +78,12 @@ def better(new: dict[str, Any], old: dict[str, Any] | None) -> bool:
         return new["sr"] > old["sr"]
     tts = lambda r: math.inf if r["mean_time_to_success_s"] is None else r["mean_time_to_success_s"]  # noqa: E731
     return tts(new) < tts(old)
+
+
+def _rank_key(record: dict[str, Any]) -> tuple[float, float]:
+    """Sorts validations best first by the rule of :func:`better` (stable: of equals the earlier stays first)."""
+    tts = record["mean_time_to_success_s"]
+    return -record["sr"], math.inf if tts is None else tts
 
 
 def _identity(record: dict[str, Any] | None) -> tuple[Any, ...] | None:
@@ -85,14 +105,21 @@ class ValidationState:
         """The last validation applied."""
         self.stopped: str | None = None
         """Why the run stopped early (None: it did not)."""
+        self.candidates: list[dict[str, Any]] = []
+        """The records of the ``reselect_top`` best validations, best first (their snapshots: ckpt/candidates/)."""
+        self.reselected = False
+        """Whether the candidates have been re-validated since the last validation."""
 
     def state_dict(self) -> dict[str, Any]:
         return {"pending": self.pending, "best": self.best, "since_best": self.since_best, "rows": self.rows,
-                "last": self.last, "stopped": self.stopped}
+                "last": self.last, "stopped": self.stopped, "candidates": self.candidates,
+                "reselected": self.reselected}
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
         self.pending, self.best, self.last = state["pending"], state["best"], state["last"]
         self.since_best, self.rows, self.stopped = int(state["since_best"]), int(state["rows"]), state["stopped"]
+        self.candidates = list(state.get("candidates", []))  # absent before re-validation existed
+        self.reselected = bool(state.get("reselected", False))
 
 
 
@@ -106,6 +133,7 @@ class ValidatedRun(Protocol):
     episode: int
     env_steps: int
     worker_starts: int
+    stop_requested: bool
 
     def position(self) -> Position:
         """Where the run stands."""
@@ -126,6 +154,7 @@ class Validation:
         self.log = CsvLog(run.path / VALIDATION_CSV, FIELDS)
         self.best_file = run.checkpoint_file.with_name(BEST_FILE)
         self.policy_file = run.path / BEST_POLICY_FILE
+        self.candidates_dir = run.checkpoint_file.parent / CANDIDATES_DIR
         self.on_disk = load_checkpoint(self.best_file).get("validation") if self.best_file.is_file() else None
         if self.on_disk is not None and _identity(self._policy_card()) != _identity(self.on_disk):
             self._export()  # killed between the two files: the policy file follows the checkpoint
@@ -210,6 +239,8 @@ class Validation:
             self._keep_best(snap, record)
         else:
             st.since_best += 1
+        if cfg.reselect_top:
+            self._rank(snap, record)
         st.pending, st.last = None, record
         self._running = None
         st.rows += 1
@@ -231,14 +262,75 @@ class Validation:
         """ckpt/best.pt and best_policy.pt, unless the files hold a better validation (from a lost timeline)."""
         if self.on_disk is not None and not better(record, self.on_disk):
             return
-        t = self.trainer
-        state = {"algo": t.config.algo, "obs_dim": t.agent.obs_dim, "act_dim": t.agent.act_dim,
-                 "config": t.config.to_dict(), "agent": snap["agent"], "run": t.run_section(),
-                 "progress": progress_section(snap, t.worker_starts),
-                 "validation": record}
+        state = self._snapshot_state(snap, record)
         write_atomically(self.best_file, lambda f: write_checkpoint(f, state))
         self.on_disk = record
         self._export()
+
+    def _snapshot_state(self, snap: dict[str, Any], record: dict[str, Any]) -> dict[str, Any]:
+        """A validated snapshot as a checkpoint without replay buffer (what ckpt/best.pt holds)."""
+        t = self.trainer
+        return {"algo": t.config.algo, "obs_dim": t.agent.obs_dim, "act_dim": t.agent.act_dim,
+                "config": t.config.to_dict(), "agent": snap["agent"], "run": t.run_section(),
+                "progress": progress_section(snap, t.worker_starts), "validation": record}
+
+    # -- re-validation at the end ------------------------------------------------------
+    def _candidate_file(self, record: dict[str, Any]) -> Path:
+        return self.candidates_dir / f"episode_{record['episode']:06d}.pt"
+
+    def _rank(self, snap: dict[str, Any], record: dict[str, Any]) -> None:
+        """Keep the snapshot as a candidate if its validation is among the ``reselect_top`` best."""
+        st = self.state
+        st.candidates = sorted([*st.candidates, record], key=_rank_key)[: self.trainer.config.reselect_top]
+        st.reselected = False
+        if any(r is record for r in st.candidates):
+            self.candidates_dir.mkdir(parents=True, exist_ok=True)
+            state = self._snapshot_state(snap, record)
+            write_atomically(self._candidate_file(record), lambda f: write_checkpoint(f, state))
+
+    def reselect(self, validator: Validator) -> None:
+        """Re-validate the candidates on fresh seeds (module docstring) and keep the best of them as the best
+        policy; ``validator`` plays them. Returns early, leaving everything as it was, on a stop request."""
+        st, t, cfg = self.state, self.trainer, self.trainer.config
+        if not cfg.reselect_top or st.reselected or not st.candidates:
+            return
+        plays = [(t.scenario, cfg.reselect_episodes),
+                 *((name, cfg.reselect_scenario_episodes) for name in cfg.reselect_scenarios)]
+        tqdm.write(f"re-validation of the {len(st.candidates)} best snapshots on "
+                   + ", ".join(f"{n} {Path(s).stem}" for s, n in plays) + f" episodes, {validator.description}")
+        scored = []
+        try:
+            for record in st.candidates:
+                agent = load_checkpoint(self._candidate_file(record))["agent"]
+                rows = []
+                for scenario, episodes in plays:
+                    validator.start(validation_job(cfg, scenario, agent, cfg.reselect_seed, episodes))
+                    rows.append(_reselection_row(record, Path(scenario).stem, cfg.reselect_seed,
+                                                 summarize(validator.result())))
+                    if t.stop_requested:
+                        return
+                score = sum(r["sr"] for r in rows) / len(rows)
+                tqdm.write(f"  snapshot of episode {record['episode']} (validation SR {record['sr']:.1%}): "
+                           + ", ".join(f"{r['scenario']} {r['sr']:.1%}" for r in rows) + f"; mean {score:.1%}")
+                scored.append((score, record, [{**r, "score": score} for r in rows]))
+        finally:
+            validator.close()
+        score, record, rows = max(scored, key=lambda x: x[0])  # the first of equal scores: the better validation
+        chosen = {**record, "reselection": {"score": score, "scenarios": {
+            r["scenario"]: {k: r[k] for k in ("seeds", "episodes", "successes", "sr", "sr_low", "sr_high")}
+            for r in rows}}}
+        CsvLog(self.run.path / RESELECTION_CSV, RESELECTION_FIELDS).rewrite(
+            [{**r, "chosen": int(rec is record)} for _, rec, rs in scored for r in rs])
+        state = {**load_checkpoint(self._candidate_file(record)), "validation": chosen}
+        write_atomically(self.best_file, lambda f: write_checkpoint(f, state))
+        self.on_disk = chosen
+        self._export()
+        kept = {self._candidate_file(r) for r in st.candidates}
+        for path in self.candidates_dir.glob("*.pt"):
+            if path not in kept:
+                path.unlink()
+        st.reselected = True
+        tqdm.write(f"best policy: the snapshot of episode {record['episode']} (mean re-validation SR {score:.1%})")
 
     def _export(self) -> None:
         export_policy(self.best_file, self.policy_file)
@@ -248,3 +340,11 @@ class Validation:
             return read_card(self.policy_file).get("validation") if self.policy_file.is_file() else None
         except ConfigError:
             return None
+
+
+def _reselection_row(record: dict[str, Any], scenario: str, seed: int, s: Any) -> dict[str, Any]:
+    """One row of reselection.csv (without its score)."""
+    low, high = wilson_interval(s.successes, s.episodes)
+    return {"candidate_episode": record["episode"], "candidate_sr": record["sr"], "scenario": scenario,
+            "seeds": f"{seed}..{seed + s.episodes - 1}", "episodes": s.episodes, "successes": s.successes,
+            "sr": s.success_rate, "sr_low": low, "sr_high": high, **{r: s.reasons.get(r, 0) for r in FAILURES}}
