@@ -24,13 +24,16 @@ from redcrl_jsbsim.paths import PROJECT_ROOT
 from redcrl_jsbsim.policy import load_policy, read_card
 from redcrl_jsbsim.episodes.evaluation import wilson_interval
 from redcrl_jsbsim.training.run_dir import RunDir
-from redcrl_jsbsim.training.validation import FAILURES, TIMING_FIELDS, better
+from redcrl_jsbsim.training.validation import FAILURES, TIMING_FIELDS, better, reselection_rank_key
 from agent_support import SMALL, TINY, edit_checkpoint, load_script, run_cli, set_flags
 
 NEAR = PROJECT_ROOT / "tests" / "data" / "near_target.yaml"
 EPISODES = 6
 COMMON = ["--algo", "td3", "--scenario", str(NEAR), "--seed", "3", "--device", "cpu", "--no-progress",
           *set_flags({**SMALL, "checkpoint_every": 2}), "--validate-every", "2", "--validation-episodes", "6"]
+RESELECTING = [*COMMON, *set_flags({"reselect_top": 2, "reselect_episodes": 4, "reselect_scenarios": [str(TINY)],
+                                    "reselect_scenario_episodes": 3})]
+"""COMMON with the re-validation of the two best snapshots at the end, on NEAR and on TINY."""
 train = load_script("train")
 evaluate = load_script("evaluate")
 
@@ -57,6 +60,80 @@ def straight(tmp_path_factory: pytest.TempPathFactory) -> Path:
     run = tmp_path_factory.mktemp("validation") / "straight"
     assert train.main([*COMMON, "--episodes", str(EPISODES), "--run-dir", str(run)]) == 0
     return run
+
+
+@pytest.fixture(scope="module")
+def reselected(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    run = tmp_path_factory.mktemp("validation") / "reselected"
+    assert train.main([*RESELECTING, "--episodes", str(EPISODES), "--run-dir", str(run)]) == 0
+    return run
+
+
+def reselection_rows(run: Path) -> list[dict[str, str]]:
+    with open(run / "reselection.csv", newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_the_best_snapshots_play_again_and_the_best_mean_is_kept(reselected: Path, straight: Path) -> None:
+    validations = validation_rows(reselected)
+    assert validations == validation_rows(straight)  # re-validation comes after training and changes none of it
+    ranked = sorted(validations, key=lambda r: reselection_rank_key(
+        {"sr": float(r["sr"]), "mean_time_to_success_s": float(r["mean_time_to_success_s"] or "inf")}))
+    candidates = [int(r["episode"]) for r in ranked[:2]]
+    rows = reselection_rows(reselected)
+    assert [(int(r["candidate_episode"]), r["scenario"]) for r in rows] == [
+        (e, name) for e in candidates for name in (NEAR.stem, TINY.stem)]
+    assert [r["seeds"] for r in rows] == ["3500..3503", "3500..3502"] * 2
+    scores = {}
+    for r in rows:
+        n, won = int(r["episodes"]), int(r["successes"])
+        assert won + sum(int(r[f]) for f in FAILURES) == n and float(r["sr"]) == won / n
+        scores.setdefault(int(r["candidate_episode"]), []).append(won / n)
+    mean = {e: sum(v) / len(v) for e, v in scores.items()}
+    assert all(float(r["score"]) == pytest.approx(mean[int(r["candidate_episode"])]) for r in rows)
+    winner = max(candidates, key=lambda e: mean[e])  # the first of equal means
+    assert {int(r["candidate_episode"]) for r in rows if r["chosen"] == "1"} == {winner}
+    record = load_checkpoint(reselected / "ckpt" / "best.pt")["validation"]
+    assert record["episode"] == winner and record["reselection"]["score"] == pytest.approx(mean[winner])
+    assert set(record["reselection"]["scenarios"]) == {NEAR.stem, TINY.stem}
+    assert read_card(reselected / "best_policy.pt")["validation"]["reselection"] == record["reselection"]
+    files = sorted((reselected / "ckpt" / "candidates").glob("*.pt"))
+    assert [int(f.stem.split("_")[1]) for f in files] == sorted(candidates)
+    chosen = load_checkpoint(reselected / "ckpt" / "candidates" / f"episode_{winner:06d}.pt")
+    best = load_checkpoint(reselected / "ckpt" / "best.pt")
+    actor = lambda state: state["agent"]["learner"]["actor"]  # noqa: E731
+    assert all(torch.equal(actor(chosen)[k], actor(best)[k]) for k in actor(best))
+
+
+@pytest.mark.slow
+def test_a_resume_after_sigkill_reselects_the_same(reselected: Path, tmp_path: Path) -> None:
+    cut = tmp_path / "cut"
+    proc = subprocess.Popen([sys.executable, "-m", "redcrl_jsbsim.commands.train", *RESELECTING, "--episodes",
+                             str(EPISODES), "--run-dir", str(cut)], cwd=PROJECT_ROOT,
+                            env={**os.environ, "PYTHONPATH": str(PROJECT_ROOT)})
+    try:
+        while proc.poll() is None and len(RunDir(cut).read_csv()) < 5:
+            time.sleep(0.01)
+        proc.kill()
+    finally:
+        proc.wait()
+    assert not (cut / "reselection.csv").exists()
+    assert train.main(["--resume", str(cut), "--no-progress"]) == 0
+    assert reselection_rows(cut) == reselection_rows(reselected)
+    assert best_record(cut) == best_record(reselected)
+
+
+@pytest.mark.parametrize("flags, what", [
+    (["--set", "reselect_seed=3020"], "reselect_seed"),
+    (["--set", "reselect_seed=3998"], "reselect_episodes"),
+    (["--set", "reselect_scenarios=[no_such_scenario]"], "reselect_scenarios"),
+    (["--set", "reselect_top=-1"], "reselect_top"),
+])
+def test_bad_reselection_values_exit_2_with_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                                     flags: list[str], what: str) -> None:
+    run = tmp_path / "r"
+    code, err = run_cli(train.main, [*RESELECTING, "--episodes", "2", "--run-dir", str(run), *flags], capsys)
+    assert code == 2 and what in err and len(err.strip().splitlines()) == 1 and not run.exists(), err
 
 
 def test_validation_writes_its_files(straight: Path) -> None:
@@ -121,6 +198,7 @@ def test_the_best_rule_and_the_interval() -> None:
         assert low <= p <= high
 
 
+@pytest.mark.slow
 def test_early_stop_after_patience(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     run = tmp_path / "r"
     code = train.main([*COMMON, "--patience", "1", "--early-stop-sr", "1", "--episodes", "40",

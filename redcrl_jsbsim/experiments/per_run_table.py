@@ -59,8 +59,20 @@ def _row(r: PerRun, scenarios: Sequence[str]) -> list[str]:
     v = policy.validation
     return [DISPLAY_NAMES[run.algo], str(run.seed), f"{m.episodes} / {run.minutes:.1f} / {run.updates:,}", lt,
             f"best: {taken}" if v else f"latest checkpoint (no validation): {taken}",
-            f"{percent(v['sr'])} [{percent(v['sr_low'])}, {percent(v['sr_high'])}] of {v['episodes']}" if v else "–",
+            _validation_cell(v),
             *(sr_cell(r.tests[name]) for name in scenarios)]
+
+
+def _validation_cell(v: dict[str, Any] | None) -> str:
+    """The best policy's validation SR and, when the run re-validated its best snapshots, their result."""
+    if not v:
+        return "–"
+    cell = f"{percent(v['sr'])} [{percent(v['sr_low'])}, {percent(v['sr_high'])}] of {v['episodes']}"
+    if "reselection" in v:
+        again = v["reselection"]
+        cell += f"; re-validated: mean {percent(again['score'])} (" + ", ".join(
+            f"{name} {percent(x['sr'])} of {x['episodes']}" for name, x in again["scenarios"].items()) + ")"
+    return cell
 
 
 def ordered(rows: Sequence[PerRun]) -> list[PerRun]:

@@ -25,7 +25,8 @@ as ``ckpt/candidates/`` while the run goes on; once it ends (after its last vali
 stop) each plays again on fresh seeds (``reselect_seed`` ..) of the training scenario and of every scenario in
 ``reselect_scenarios``, on all cores the learner no longer needs, and the candidate with the highest mean SR over
 these scenarios becomes the best policy (``reselection.csv``; ties go to the better first-stage validation). The
-best files' ``validation`` record then carries a ``reselection`` section.
+best files' ``validation`` record then carries a ``reselection`` section. A run with a single validation has
+nothing to choose from and skips it.
 """
 
 from __future__ import annotations
@@ -80,8 +81,9 @@ def better(new: dict[str, Any], old: dict[str, Any] | None) -> bool:
     return tts(new) < tts(old)
 
 
-def _rank_key(record: dict[str, Any]) -> tuple[float, float]:
-    """Sorts validations best first by the rule of :func:`better` (stable: of equals the earlier stays first)."""
+def reselection_rank_key(record: dict[str, Any]) -> tuple[float, float]:
+    """Which validations' snapshots are re-validated at the end: sorts validations best first by the rule of
+    :func:`better` (stable: of equals the earlier stays first)."""
     tts = record["mean_time_to_success_s"]
     return -record["sr"], math.inf if tts is None else tts
 
@@ -281,7 +283,7 @@ class Validation:
     def _rank(self, snap: dict[str, Any], record: dict[str, Any]) -> None:
         """Keep the snapshot as a candidate if its validation is among the ``reselect_top`` best."""
         st = self.state
-        st.candidates = sorted([*st.candidates, record], key=_rank_key)[: self.trainer.config.reselect_top]
+        st.candidates = sorted([*st.candidates, record], key=reselection_rank_key)[: self.trainer.config.reselect_top]
         st.reselected = False
         if any(r is record for r in st.candidates):
             self.candidates_dir.mkdir(parents=True, exist_ok=True)
@@ -292,7 +294,7 @@ class Validation:
         """Re-validate the candidates on fresh seeds (module docstring) and keep the best of them as the best
         policy; ``validator`` plays them. Returns early, leaving everything as it was, on a stop request."""
         st, t, cfg = self.state, self.trainer, self.trainer.config
-        if not cfg.reselect_top or st.reselected or not st.candidates:
+        if not cfg.reselect_top or st.reselected or len(st.candidates) < 2:  # one candidate: nothing to choose
             return
         plays = [(t.scenario, cfg.reselect_episodes),
                  *((name, cfg.reselect_scenario_episodes) for name in cfg.reselect_scenarios)]
