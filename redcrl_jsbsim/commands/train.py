@@ -322,12 +322,14 @@ def _train(args: argparse.Namespace, held: contextlib.ExitStack) -> int:
     print(f"{status}: {m.episodes} episodes, {trainer.updates} updates, {trainer.wall_s / 60:.1f} min; "
           f"DSR {m.final_dsr:.2f}, PSR {m.psr:.2f}, LT {m.lt if m.lt is not None else 'not reached'}")
     print(f"checkpoint: {run_dir.checkpoint_file}")
-    best = trainer.validation.best
-    if best is not None:
-        print(f"best policy: {run_dir.checkpoint_file.with_name(BEST_FILE)} and {run_dir.path / BEST_POLICY_FILE} "
+    best_file = run_dir.checkpoint_file.with_name(BEST_FILE)
+    if trainer.validation.best is not None and best_file.is_file():
+        best = load_checkpoint(best_file)["validation"]  # the re-validation's choice, once it has been made
+        again = best.get("reselection")
+        print(f"best policy: {best_file} and {run_dir.path / BEST_POLICY_FILE} "
               f"(episode {best['episode']}, validation SR {best['sr']:.1%} [{best['sr_low']:.1%}, "
-              f"{best['sr_high']:.1%}])" + (f"; stopped early: {trainer.validation.stopped}"
-                                            if trainer.validation.stopped else ""))
+              f"{best['sr_high']:.1%}]" + (f", mean re-validation SR {again['score']:.1%}" if again else "") + ")"
+              + (f"; stopped early: {trainer.validation.stopped}" if trainer.validation.stopped else ""))
     return stopping.exit_status() if status == "interrupted" else 0
 
 

@@ -102,9 +102,9 @@ class PoolValidator:
     on learning meanwhile; ``units`` name one worker and several (the description)."""
 
     def __init__(self, workers: int, report: Callable[[str], None], make_pool: Callable[..., Any],
-                 units: tuple[str, str]) -> None:
+                 units: tuple[str, str], where: str = " beside the learner") -> None:
         self.workers, self._make_pool = workers, make_pool
-        self.description = f"on {workers} {units[workers > 1]} beside the learner"
+        self.description = f"on {workers} {units[workers > 1]}{where}"
         self._report = report
         self._thread: threading.Thread | None = None
         self._cancel = threading.Event()
@@ -166,7 +166,7 @@ def pool_validator(config: AgentConfig, workers: int, report: Callable[[str], No
     if spare < 1:
         return InProcessValidator()
     episodes = max(config.validation_episodes, config.reselect_episodes) if learner_idle else config.validation_episodes
-    return PoolValidator(min(spare, episodes), report, make_pool, units)
+    return PoolValidator(min(spare, episodes), report, make_pool, units, "" if learner_idle else " beside the learner")
 
 
 def local_validator(config: AgentConfig, workers: int, report: Callable[[str], None],
