@@ -123,19 +123,6 @@ def test_a_resume_after_sigkill_reselects_the_same(reselected: Path, tmp_path: P
     assert best_record(cut) == best_record(reselected)
 
 
-@pytest.mark.parametrize("flags, what", [
-    (["--set", "reselect_seed=3020"], "reselect_seed"),
-    (["--set", "reselect_seed=3998"], "reselect_episodes"),
-    (["--set", "reselect_scenarios=[no_such_scenario]"], "reselect_scenarios"),
-    (["--set", "reselect_top=-1"], "reselect_top"),
-])
-def test_bad_reselection_values_exit_2_with_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str],
-                                                     flags: list[str], what: str) -> None:
-    run = tmp_path / "r"
-    code, err = run_cli(train.main, [*RESELECTING, "--episodes", "2", "--run-dir", str(run), *flags], capsys)
-    assert code == 2 and what in err and len(err.strip().splitlines()) == 1 and not run.exists(), err
-
-
 def test_validation_writes_its_files(straight: Path) -> None:
     rows = validation_rows(straight)
     assert [(r["episode"], r["applied_at"]) for r in rows] == [("2", "4"), ("4", "6"), ("6", "6")]
@@ -224,6 +211,10 @@ def test_early_stop_after_patience(tmp_path: Path, capsys: pytest.CaptureFixture
     (["--set", "validation_seed=3990", "--set", "validation_episodes=20"], "validation_episodes"),
     (["--set", "actor_ema_tau=2"], "actor_ema_tau"),
     (["--set", "validate_every=true"], "validate_every"),
+    (["--set", "reselect_top=-1"], "reselect_top"),
+    (["--set", "reselect_top=2", "--set", "reselect_seed=3020"], "reselect_seed"),
+    (["--set", "reselect_top=2", "--set", "reselect_seed=3998"], "reselect_episodes"),
+    (["--set", "reselect_top=2", "--set", "reselect_scenarios=[no_such_scenario]"], "reselect_scenarios"),
 ])
 def test_bad_validation_values_exit_2_with_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str],
                                                      flags: list[str], what: str) -> None:
