@@ -200,7 +200,7 @@ class AgentConfig:
     when on it is the actor of validation, policy export and evaluation (training still acts with the
     online actor). 0 = off."""
     reselect_top: int = 3
-    """At the end of the run the this many best validations' snapshots (kept as ckpt/candidates/) play again on
+    """At the end of the run the snapshots of this many best validations (kept as ckpt/candidates/) play again on
     fresh seeds, ``reselect_episodes`` on the training scenario and ``reselect_scenario_episodes`` on each of
     ``reselect_scenarios``; the one with the highest mean SR over these scenarios becomes the best policy
     (ties: the better first-stage validation). Re-validating removes the winner's curse of picking the best of

@@ -70,22 +70,17 @@ RESELECTION_FIELDS = ("candidate_episode", "candidate_sr", "scenario", "seeds", 
 ``chosen`` 1 on the rows of the candidate that became the best policy."""
 
 
-def better(new: dict[str, Any], old: dict[str, Any] | None) -> bool:
-    """The best-policy rule: a higher SR, or the same SR with a shorter mean time to success (None: no success;
-    records keep no NaN, which checkpoints refuse)."""
-    if old is None:
-        return True
-    if new["sr"] != old["sr"]:
-        return new["sr"] > old["sr"]
-    tts = lambda r: math.inf if r["mean_time_to_success_s"] is None else r["mean_time_to_success_s"]  # noqa: E731
-    return tts(new) < tts(old)
-
-
 def reselection_rank_key(record: dict[str, Any]) -> tuple[float, float]:
-    """Which validations' snapshots are re-validated at the end: sorts validations best first by the rule of
-    :func:`better` (stable: of equals the earlier stays first)."""
+    """Validations ordered best first (stable: of equals the earlier stays first): a higher SR, then a shorter
+    mean time to success (None: no success; records keep no NaN, which checkpoints refuse). It orders the
+    candidates of the re-validation and makes :func:`better`."""
     tts = record["mean_time_to_success_s"]
     return -record["sr"], math.inf if tts is None else tts
+
+
+def better(new: dict[str, Any], old: dict[str, Any] | None) -> bool:
+    """The best-policy rule: a higher SR, or the same SR with a shorter mean time to success."""
+    return old is None or reselection_rank_key(new) < reselection_rank_key(old)
 
 
 def _identity(record: dict[str, Any] | None) -> tuple[Any, ...] | None:
@@ -303,10 +298,10 @@ class Validation:
         scored = []
         try:
             for record in st.candidates:
-                agent = load_checkpoint(self._candidate_file(record))["agent"]
+                state = load_checkpoint(self._candidate_file(record))
                 rows = []
                 for scenario, episodes in plays:
-                    validator.start(validation_job(cfg, scenario, agent, cfg.reselect_seed, episodes))
+                    validator.start(validation_job(cfg, scenario, state["agent"], cfg.reselect_seed, episodes))
                     rows.append(_reselection_row(record, Path(scenario).stem, cfg.reselect_seed,
                                                  summarize(validator.result())))
                     if t.stop_requested:
@@ -314,16 +309,16 @@ class Validation:
                 score = sum(r["sr"] for r in rows) / len(rows)
                 tqdm.write(f"  snapshot of episode {record['episode']} (validation SR {record['sr']:.1%}): "
                            + ", ".join(f"{r['scenario']} {r['sr']:.1%}" for r in rows) + f"; mean {score:.1%}")
-                scored.append((score, record, [{**r, "score": score} for r in rows]))
+                scored.append((score, record, [{**r, "score": score} for r in rows], state))
         finally:
             validator.close()
-        score, record, rows = max(scored, key=lambda x: x[0])  # the first of equal scores: the better validation
+        score, record, rows, state = max(scored, key=lambda x: x[0])  # the first of equal scores: the better one
         chosen = {**record, "reselection": {"score": score, "scenarios": {
             r["scenario"]: {k: r[k] for k in ("seeds", "episodes", "successes", "sr", "sr_low", "sr_high")}
             for r in rows}}}
         CsvLog(self.run.path / RESELECTION_CSV, RESELECTION_FIELDS).rewrite(
-            [{**r, "chosen": int(rec is record)} for _, rec, rs in scored for r in rs])
-        state = {**load_checkpoint(self._candidate_file(record)), "validation": chosen}
+            [{**r, "chosen": int(rec is record)} for _, rec, rs, _ in scored for r in rs])
+        state = {**state, "validation": chosen}
         write_atomically(self.best_file, lambda f: write_checkpoint(f, state))
         self.on_disk = chosen
         self._export()
