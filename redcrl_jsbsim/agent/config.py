@@ -213,6 +213,13 @@ class AgentConfig:
     """Re-validation episodes per candidate on each of ``reselect_scenarios``, seeds ``reselect_seed`` ..."""
     reselect_seed: int = 3500
     """First re-validation seed: inside 3000..3999 and apart from the validation seeds."""
+    mix_scenarios: tuple[str, ...] = ("lrgde_quick_wide",)
+    """Scenarios (names or files; same aircraft and rates as the training scenario) that a share ``mix_share``
+    of the training episodes plays on, picked by each episode's env seed; validation, tests and the curriculum's
+    R_det are the run's own. The default launches lrgde_quick's task like lrgde_default: farther, faster, higher,
+    wider headings. LRGDE only (a plain Gymnasium env has no scenarios)."""
+    mix_share: float = 0.3
+    """Share of training episodes played on ``mix_scenarios`` (0 = the training scenario only)."""
 
     @property
     def window(self) -> int:
@@ -321,7 +328,7 @@ FLOAT_RANGES: dict[str, tuple[float, float, bool]] = {
     "beta0": (0.0, 1.0, False), "beta_increment": (0.0, 1.0, False), "noise_sigma": (0.0, 10.0, False),
     "noise_sigma_min": (0.0, 10.0, False), "ou_theta": (0.0, 1.0, False), "mfte_k1": (0.0, 1e3, False),
     "mfte_k2": (0.0, 1e3, False), "mfte_lambda": (0.0, 1e3, False), "mfte_lambda_final": (0.0, 1e3, False),
-    "early_stop_sr": (0.0, 1.0, True), "actor_ema_tau": (0.0, 1.0, False),
+    "early_stop_sr": (0.0, 1.0, True), "actor_ema_tau": (0.0, 1.0, False), "mix_share": (0.0, 1.0, False),
 }
 #: Fields whose rule is not a plain range: the text their error message gives as expected.
 RULES: dict[str, str] = {
@@ -329,9 +336,10 @@ RULES: dict[str, str] = {
     "mfte_weights": "three weights 0..1000 with a positive sum",
 }
 ABSENT_BEFORE_VALIDATION = {"validate_every": 0, "validation_episodes": 50, "validation_seed": 3000,
-                            "early_stop_sr": None, "patience": 0, "actor_ema_tau": 0.0, "reselect_top": 0}
+                            "early_stop_sr": None, "patience": 0, "actor_ema_tau": 0.0, "reselect_top": 0,
+                            "mix_share": 0.0}
 """What a configuration written before these keys existed (an older run's checkpoint or config.yaml) means:
-no validation, no EMA actor, no re-validation at the end -- so such a run resumes as it started."""
+no validation, no EMA actor, no re-validation at the end, no scenario mix -- so such a run resumes as it started."""
 
 
 def fill_absent(mapping: dict[str, Any]) -> dict[str, Any]:

@@ -3,7 +3,7 @@
 They use Gymnasium's API (``reset``, ``step``, the spaces) and the ``info`` keys of :class:`StepInfo`, read
 with the functions below (an absent key has its neutral value, so any Gymnasium env can be played and
 trained on). What only LRGDE has sits behind :func:`adapter_for`: :class:`LRGDEAdapter` for LRGDE (its
-scenario and what the trainer takes from it, reset options, the world and the threats in its sensor sectors for
+scenario and what the trainer takes from it, reset options with the scenario mix of training, the world and the threats in its sensor sectors for
 the exporters), :class:`EnvAdapter`'s neutral values for any other env (no scenario: the trainer's curriculum is
 one fixed stage, no reset options, empty sectors).
 """
@@ -11,6 +11,7 @@ one fixed stage, no reset options, empty sectors).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, TypedDict
 
@@ -18,7 +19,7 @@ import gymnasium as gym
 
 from redcrl_jsbsim.env.lrgde import LRGDEEnv
 from redcrl_jsbsim.errors import ConfigError
-from redcrl_jsbsim.scenario import Scenario
+from redcrl_jsbsim.scenario import Scenario, load_scenario
 
 REASON, THREAT_INDEX, DISTANCE, R_DET = "reason", "threat_index", "distance_to_target_m", "r_det_m"
 """The info keys the project reads (:class:`StepInfo`)."""
@@ -94,8 +95,9 @@ class EnvAdapter:
         """The scenario's content hash, checked on resume (None: nothing to check)."""
         return None
 
-    def reset_options(self, r_det: float) -> dict[str, Any]:
-        """The reset options of a training episode at ``r_det``."""
+    def reset_options(self, r_det: float, draw: float = 1.0) -> dict[str, Any]:
+        """The reset options of a training episode at ``r_det``; ``draw`` in [0, 1) picks its scenario
+        (:func:`~redcrl_jsbsim.episodes.seeding.mix_draw`)."""
         return {}
 
     def sectors(self, info: dict[str, Any]) -> tuple[int, int, int]:
@@ -108,12 +110,16 @@ class EnvAdapter:
 
 
 class LRGDEAdapter(EnvAdapter):
-    """LRGDE: its scenario's values and its world."""
+    """LRGDE: its scenario's values and its world; with ``mix`` (scenario names or files, a share) that share
+    of training episodes plays on the mix's scenarios, in turn by draw, the rest on the env's own."""
 
-    def __init__(self, env: gym.Env) -> None:
+    def __init__(self, env: gym.Env, mix: tuple[Sequence[str], float] = ((), 0.0)) -> None:
         super().__init__(env)
         self.core: LRGDEEnv = env.unwrapped
         self.scenario = sc = self.core.scenario
+        self.mix = [_mix_scenario(name, sc) for name in mix[0]] if mix[1] else []
+        """The scenarios a share :attr:`mix_share` of training episodes plays on (AgentConfig ``mix_scenarios``)."""
+        self.mix_share = mix[1] if self.mix else 0.0
         self.name, self.source, self.decision_period_s = sc.name, sc.source, sc.timing.decision_period_s
         self.aircraft = self.core.flight.spec.name
         self.reward_gamma, self.zero_terminal_potential = sc.reward.gamma, sc.reward.zero_terminal_potential
@@ -122,8 +128,11 @@ class LRGDEAdapter(EnvAdapter):
     def content_sha256(self) -> str | None:
         return self.core.scenario.content_sha256()
 
-    def reset_options(self, r_det: float) -> dict[str, Any]:
-        return {R_DET: r_det}
+    def reset_options(self, r_det: float, draw: float = 1.0) -> dict[str, Any]:
+        if not self.mix:
+            return {R_DET: r_det}
+        chosen = self.mix[int(draw / self.mix_share * len(self.mix))] if draw < self.mix_share else self.scenario
+        return {R_DET: r_det, "scenario": chosen}
 
     def sectors(self, info: dict[str, Any]) -> tuple[int, int, int]:
         return info["sectors"]
@@ -132,6 +141,22 @@ class LRGDEAdapter(EnvAdapter):
         return self.core
 
 
-def adapter_for(env: gym.Env) -> EnvAdapter:
-    """The adapter of ``env``: :class:`LRGDEAdapter` for LRGDE, the neutral :class:`EnvAdapter` otherwise."""
-    return LRGDEAdapter(env) if isinstance(env.unwrapped, LRGDEEnv) else EnvAdapter(env)
+def _mix_scenario(name: str, own: Scenario) -> Scenario:
+    """Scenario ``name`` of a training mix: it loads, and flies ``own``'s aircraft at its rates (a ConfigError
+    naming ``mix_scenarios`` otherwise)."""
+    try:
+        sc = load_scenario(name)
+    except ConfigError as exc:
+        raise ConfigError(None, "mix_scenarios", f"scenario names or files, got {name!r} ({exc})") from None
+    if (sc.aircraft, sc.timing.physics_hz, sc.timing.decision_period_s) != (
+            own.aircraft, own.timing.physics_hz, own.timing.decision_period_s):
+        raise ConfigError(None, "mix_scenarios", f"scenarios with the training scenario's aircraft and rates "
+                          f"({own.aircraft}, {own.timing.physics_hz:g} Hz, {own.timing.decision_period_s:g} s), "
+                          f"got {name!r}")
+    return sc
+
+
+def adapter_for(env: gym.Env, mix: tuple[Sequence[str], float] = ((), 0.0)) -> EnvAdapter:
+    """The adapter of ``env``: :class:`LRGDEAdapter` for LRGDE (with a training ``mix``: names, share), the
+    neutral :class:`EnvAdapter` otherwise (a plain env has no scenarios to mix)."""
+    return LRGDEAdapter(env, mix) if isinstance(env.unwrapped, LRGDEEnv) else EnvAdapter(env)

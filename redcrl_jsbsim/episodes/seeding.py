@@ -12,6 +12,9 @@ purpose             spawn_key                   stream
 :data:`REPLAY`      ``(3,)``                    the replay sampler's Generator
 ==================  ==========================  =====================================================
 
+Which scenario a training episode plays (``mix_scenarios``, ``mix_share``) is :func:`mix_draw` of its env seed,
+so an in-process episode and a worker's draw it the same way and a resume draws it again.
+
 Validation episodes (:mod:`~redcrl_jsbsim.training.validation`) are not drawn from the run's seed: they are the
 fixed env seeds ``validation_seed + i`` inside :data:`VALIDATION_SEEDS` (3000..3999), the same for every run,
 so validations of different runs compare; no test set of the project uses them (tests 1000..1099, the shipped
@@ -31,10 +34,12 @@ import numpy as np
 from redcrl_jsbsim.agent.config import VALIDATION_SEEDS
 
 __all__ = ["AGENT", "EPISODES", "LEGACY_SCHEME", "REPLAY", "SCHEME", "SCHEMES", "VALIDATION_SEEDS", "WORKERS",
-           "agent_seeds", "episode_seed", "replay_seeds", "validation_seeds", "worker_episode_seed", "worker_seeds"]
+           "agent_seeds", "episode_seed", "mix_draw", "replay_seeds", "validation_seeds", "worker_episode_seed", "worker_seeds"]
 
 EPISODES, AGENT, WORKERS, REPLAY = 0, 1, 2, 3
 """First spawn-key word of each purpose (scheme 2)."""
+MIX = 4
+"""Spawn key of :func:`mix_draw` under an episode's env seed."""
 SCHEME = 2
 """The seeding scheme of new runs, stored in the checkpoint as ``run.seeding``."""
 LEGACY_SCHEME = 1
@@ -70,6 +75,12 @@ def worker_seeds(seed: int, start: int) -> np.random.SeedSequence:
 def worker_episode_seed(seed: int, start: int, k: int) -> int:
     """The env seed of the ``k``-th episode of worker start ``start`` (both schemes)."""
     return int(_child(seed, WORKERS, start, k).generate_state(1)[0])
+
+
+def mix_draw(env_seed: int) -> float:
+    """A number in [0, 1) fixed by a training episode's env seed: it picks the episode's scenario
+    (:meth:`~redcrl_jsbsim.env.contract.EnvAdapter.reset_options`)."""
+    return float(np.random.default_rng(np.random.SeedSequence(env_seed, spawn_key=(MIX,))).random())
 
 
 def validation_seeds(first: int, episodes: int) -> range:

@@ -21,7 +21,8 @@ import torch
 from redcrl_jsbsim.agent.agent import Agent
 from redcrl_jsbsim.agent.config import AgentConfig, apply_overrides
 from redcrl_jsbsim.episodes.rollout import EpisodeObserver, EpisodeResult, EpisodeStart, env_for, run_episode
-from redcrl_jsbsim.episodes.seeding import worker_episode_seed, worker_seeds
+from redcrl_jsbsim.env.contract import adapter_for
+from redcrl_jsbsim.episodes.seeding import mix_draw, worker_episode_seed, worker_seeds
 
 class WorkerSpec(NamedTuple):
     """Everything a worker is built from (plain types: it crosses process and machine boundaries)."""
@@ -102,6 +103,7 @@ class RolloutWorker:
         self.spec = spec
         config = apply_overrides(AgentConfig(), spec.config, "worker config")
         self.env = env_for(spec.scenario)
+        self.adapter = adapter_for(self.env, (config.mix_scenarios, config.mix_share))
         self.agent = Agent(config, self.env.observation_space.shape[0], self.env.action_space.shape[0],
                            torch.device("cpu"), int(worker_seeds(spec.run_seed, spec.start).generate_state(1)[0]))
         self.agent.explore = True
@@ -130,7 +132,8 @@ class RolloutWorker:
         state = self.state
         if state is None:
             raise RuntimeError("collect() before the learner sent any weights")
-        start = EpisodeStart(self.episodes, self.episode_seed(self.episodes), {"r_det_m": state.r_det}, state.stage)
+        seed = self.episode_seed(self.episodes)
+        start = EpisodeStart(self.episodes, seed, self.adapter.reset_options(state.r_det, mix_draw(seed)), state.stage)
         result = run_episode(self.env, self.agent, start, self._observers)
         self.episodes += 1
         c = self._collector

@@ -57,7 +57,7 @@ from redcrl_jsbsim.episodes.rollout import EpisodeObserver, EpisodeResult, Episo
 from redcrl_jsbsim.training.resume import Position, check_run_fields, progress_section
 from redcrl_jsbsim.training.run_dir import RunDir
 from redcrl_jsbsim.training.schedule import updates_due_on, updates_owed
-from redcrl_jsbsim.episodes.seeding import SCHEME, agent_seeds, episode_seed, replay_seeds
+from redcrl_jsbsim.episodes.seeding import SCHEME, agent_seeds, episode_seed, mix_draw, replay_seeds
 from redcrl_jsbsim.training.tb_events import EventLog
 from redcrl_jsbsim.training.train_log import EpisodeSummary, episode_scalars
 from redcrl_jsbsim.training.validation import Validation, ValidationState
@@ -72,7 +72,7 @@ class Trainer:
                  seeding: int = SCHEME, env: gym.Env | None = None) -> None:
         self.env = env_for(scenario) if env is None else env
         """The env trained on: LRGDE on ``scenario``, or any Gymnasium ``env`` handed in (``scenario`` names it)."""
-        self.adapter = sc = adapter_for(self.env)
+        self.adapter = sc = adapter_for(self.env, (config.mix_scenarios, config.mix_share))
         """All the trainer reads of the env beyond Gymnasium's API (:mod:`~redcrl_jsbsim.env.contract`)."""
         if config.gamma is None:
             if sc.reward_gamma >= 1.0:
@@ -173,7 +173,7 @@ class Trainer:
         start = time.perf_counter()
         r_det, stage, version = self.curriculum.r_det, self.curriculum.stage, self.updates
         env_seed = episode_seed(self.seed, self.episode, self.seeding)
-        begin = EpisodeStart(self.episode, env_seed, self.adapter.reset_options(r_det), stage)
+        begin = EpisodeStart(self.episode, env_seed, self.adapter.reset_options(r_det, mix_draw(env_seed)), stage)
         result = run_episode(self.env, self.agent, begin, [self._learning, *self.observers])
         self.add_wall_time(time.perf_counter() - start)
         return self.finish_episode(result, r_det, stage, version)
