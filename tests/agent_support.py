@@ -18,6 +18,8 @@ from redcrl_jsbsim.training.run_dir import RunDir
 
 TINY = PROJECT_ROOT / "tests" / "data" / "tiny_quick.yaml"
 """lrgde_quick with 60-decision episodes."""
+TINY_WIDE = PROJECT_ROOT / "tests" / "data" / "tiny_wide.yaml"
+"""TINY launched wider, 30-decision episodes: the training mix's second scenario."""
 
 
 
@@ -31,7 +33,7 @@ def tiny_copy(folder: Path) -> Path:
 #: Hyper-parameters that keep every preset's networks and buffer tiny (values as train.py --set reads them).
 SMALL = {"hidden": [16, 16], "lstm_hidden": 8, "o1_hidden": 8, "history_len": 4, "batch_size": 16,
          "buffer_size": 2000, "learning_starts": 20, "update_every": 1, "rescore_every": 40, "validate_every": 0,
-         "reselect_top": 0}
+         "reselect_top": 0, "mix_share": 0}
 
 
 def load_script(name: str) -> ModuleType:

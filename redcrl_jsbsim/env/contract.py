@@ -111,7 +111,8 @@ class EnvAdapter:
 
 class LRGDEAdapter(EnvAdapter):
     """LRGDE: its scenario's values and its world; with ``mix`` (scenario names or files, a share) that share
-    of training episodes plays on the mix's scenarios, in turn by draw, the rest on the env's own."""
+    of training episodes plays on the mix's scenarios, picked by draw, the rest on the env's own. A mix episode's
+    R_det is the curriculum's times the ratio of the two scenarios' ``mission.r_det_m``."""
 
     def __init__(self, env: gym.Env, mix: tuple[Sequence[str], float] = ((), 0.0)) -> None:
         super().__init__(env)
@@ -131,8 +132,10 @@ class LRGDEAdapter(EnvAdapter):
     def reset_options(self, r_det: float, draw: float = 1.0) -> dict[str, Any]:
         if not self.mix:
             return {R_DET: r_det}
-        chosen = self.mix[int(draw / self.mix_share * len(self.mix))] if draw < self.mix_share else self.scenario
-        return {R_DET: r_det, "scenario": chosen}
+        if draw >= self.mix_share:
+            return {R_DET: r_det, "scenario": self.scenario}
+        chosen = self.mix[int(draw / self.mix_share * len(self.mix))]  # at the curriculum's R_det, scaled:
+        return {R_DET: r_det * chosen.mission.r_det_m / self.scenario.mission.r_det_m, "scenario": chosen}
 
     def sectors(self, info: dict[str, Any]) -> tuple[int, int, int]:
         return info["sectors"]
