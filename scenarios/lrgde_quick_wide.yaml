@@ -1,10 +1,7 @@
 # lrgde_quick with the launch spread of lrgde_default, for training only: a share of training episodes
 # (AgentConfig mix_scenarios, mix_share) start from here, so a policy trained on lrgde_quick has seen the
 # speeds, altitudes, headings and normalised distances it meets on the paper's 100 km task. Test episodes
-# stay on lrgde_quick and lrgde_default themselves. Its episodes play at the curriculum's R_det times
-# 400 / 1000 (the two mission.r_det_m): its last stage asks for 0.014 of the zone diagonal, as lrgde_default's
-# 2 km does, where lrgde_quick's 1 km is 0.035 (policies that never closed in further orbit lrgde_default's
-# target at 2.5-4 km until the time limit).
+# stay on lrgde_quick and lrgde_default themselves.
 base: lrgde_quick.yaml
 name: lrgde_quick_wide
 description: lrgde_quick launched like lrgde_default (farther, faster, higher, wider headings), 3 threats.
@@ -19,9 +16,6 @@ uav:
 
 target:
   start_m: [6000, 6000]
-
-mission:
-  r_det_m: 400
 
 threats:
   count: 3

@@ -42,20 +42,6 @@ def test_the_draw_sends_the_share_of_episodes_to_the_mix_and_back() -> None:
         env.close()
 
 
-def test_a_mix_episode_closes_in_as_far_as_its_own_mission_asks(tmp_path: Path) -> None:
-    closer = tmp_path / "closer.yaml"
-    closer.write_text(f"base: {TINY_WIDE}\nname: closer\nmission: {{r_det_m: 400}}\n")
-    env = env_for(TINY)  # its mission.r_det_m: lrgde_quick's 1000
-    try:
-        adapter = contract.adapter_for(env, ([str(closer)], 0.5))
-        assert adapter.reset_options(1500.0, 0.1) == {contract.R_DET: 600.0, "scenario": adapter.mix[0]}
-        assert adapter.reset_options(1500.0, 0.7) == {contract.R_DET: 1500.0, "scenario": adapter.scenario}
-        _, info = env.reset(seed=0, options=adapter.reset_options(1500.0, 0.1))
-        assert contract.r_det_m(info) == 600.0 and env.unwrapped.scenario.name == "closer"
-    finally:
-        env.close()
-
-
 def test_a_mix_scenario_must_fly_the_same_aircraft_at_the_same_rates(tmp_path: Path) -> None:
     slower = tmp_path / "slower.yaml"
     slower.write_text(f"base: {TINY_WIDE}\nname: slower\ntiming: {{decision_period_s: 0.2}}\n")

@@ -3,9 +3,9 @@
 They use Gymnasium's API (``reset``, ``step``, the spaces) and the ``info`` keys of :class:`StepInfo`, read
 with the functions below (an absent key has its neutral value, so any Gymnasium env can be played and
 trained on). What only LRGDE has sits behind :func:`adapter_for`: :class:`LRGDEAdapter` for LRGDE (its
-scenario and what the trainer takes from it, reset options with the scenario mix of training, the world and the threats in its sensor sectors for
-the exporters), :class:`EnvAdapter`'s neutral values for any other env (no scenario: the trainer's curriculum is
-one fixed stage, no reset options, empty sectors).
+scenario and what the trainer takes from it, reset options with the scenario mix of training, the world and the
+threats in its sensor sectors for the exporters), :class:`EnvAdapter`'s neutral values for any other env (no
+scenario: the trainer's curriculum is one fixed stage, no reset options, empty sectors).
 """
 
 from __future__ import annotations
@@ -111,8 +111,7 @@ class EnvAdapter:
 
 class LRGDEAdapter(EnvAdapter):
     """LRGDE: its scenario's values and its world; with ``mix`` (scenario names or files, a share) that share
-    of training episodes plays on the mix's scenarios, picked by draw, the rest on the env's own. A mix episode's
-    R_det is the curriculum's times the ratio of the two scenarios' ``mission.r_det_m``."""
+    of training episodes plays on the mix's scenarios, picked by draw, the rest on the env's own."""
 
     def __init__(self, env: gym.Env, mix: tuple[Sequence[str], float] = ((), 0.0)) -> None:
         super().__init__(env)
@@ -132,10 +131,8 @@ class LRGDEAdapter(EnvAdapter):
     def reset_options(self, r_det: float, draw: float = 1.0) -> dict[str, Any]:
         if not self.mix:
             return {R_DET: r_det}
-        if draw >= self.mix_share:
-            return {R_DET: r_det, "scenario": self.scenario}
-        chosen = self.mix[int(draw / self.mix_share * len(self.mix))]  # at the curriculum's R_det, scaled:
-        return {R_DET: r_det * chosen.mission.r_det_m / self.scenario.mission.r_det_m, "scenario": chosen}
+        chosen = self.mix[int(draw / self.mix_share * len(self.mix))] if draw < self.mix_share else self.scenario
+        return {R_DET: r_det, "scenario": chosen}
 
     def sectors(self, info: dict[str, Any]) -> tuple[int, int, int]:
         return info["sectors"]

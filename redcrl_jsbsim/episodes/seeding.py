@@ -33,8 +33,9 @@ import numpy as np
 
 from redcrl_jsbsim.agent.config import VALIDATION_SEEDS
 
-__all__ = ["AGENT", "EPISODES", "LEGACY_SCHEME", "REPLAY", "SCHEME", "SCHEMES", "VALIDATION_SEEDS", "WORKERS",
-           "agent_seeds", "episode_seed", "mix_draw", "replay_seeds", "validation_seeds", "worker_episode_seed", "worker_seeds"]
+__all__ = ["AGENT", "EPISODES", "LEGACY_SCHEME", "MIX", "REPLAY", "SCHEME", "SCHEMES", "VALIDATION_SEEDS",
+           "WORKERS", "agent_seeds", "episode_seed", "mix_draw", "replay_seeds", "validation_seeds",
+           "worker_episode_seed", "worker_seeds"]
 
 EPISODES, AGENT, WORKERS, REPLAY = 0, 1, 2, 3
 """First spawn-key word of each purpose (scheme 2)."""
