@@ -79,10 +79,11 @@ def test_two_ctrl_c_before_the_first_checkpoint_leave_no_run_directory(tmp_path:
     run = tmp_path / "r"
     env = {**os.environ, "PYTHONPATH": str(PROJECT_ROOT)}
     proc = subprocess.Popen([sys.executable, "-m", "redcrl_jsbsim.commands.train", *COMMON, "--scenario",
-                             "lrgde_quick", "--episodes", "3", "--run-dir", str(run)], cwd=PROJECT_ROOT, env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    try:
-        assert "run dir" in proc.stdout.readline()  # printed just before the first episode (1000 decisions)
+                             "lrgde_quick", "--seed", "0", "--episodes", "3", "--run-dir", str(run)],
+                            cwd=PROJECT_ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:  # seed 0's first episode: 1000 decisions to the time limit, 1.7 s (seed 3's: a threat hit in 0.28 s,
+        # which could end before the signals came)
+        assert "run dir" in proc.stdout.readline()  # printed just before the first episode
         time.sleep(0.3)  # in train(): early in the first episode, or just before it (the same guarantee)
         proc.send_signal(signal.SIGINT)
         time.sleep(0.05)
