@@ -220,6 +220,10 @@ class AgentConfig:
     wider headings. LRGDE only (a plain Gymnasium env has no scenarios)."""
     mix_share: float = 0.3
     """Share of training episodes played on ``mix_scenarios`` (0 = the training scenario only)."""
+    late_lr_factor: float = 1.0
+    """From LT on (the first episode whose DSR against the final R_det reaches ``csr``) the actor and the critics
+    learn at this times ``lr_actor`` and ``lr_critic`` (smaller steps once the task is learned). 1 = the same
+    rates throughout."""
 
     @property
     def window(self) -> int:
@@ -329,6 +333,7 @@ FLOAT_RANGES: dict[str, tuple[float, float, bool]] = {
     "noise_sigma_min": (0.0, 10.0, False), "ou_theta": (0.0, 1.0, False), "mfte_k1": (0.0, 1e3, False),
     "mfte_k2": (0.0, 1e3, False), "mfte_lambda": (0.0, 1e3, False), "mfte_lambda_final": (0.0, 1e3, False),
     "early_stop_sr": (0.0, 1.0, True), "actor_ema_tau": (0.0, 1.0, False), "mix_share": (0.0, 1.0, False),
+    "late_lr_factor": (0.0, 1.0, True),
 }
 #: Fields whose rule is not a plain range: the text their error message gives as expected.
 RULES: dict[str, str] = {

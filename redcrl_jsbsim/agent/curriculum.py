@@ -139,6 +139,11 @@ class DetectionCurriculum:
         return self._reported_window.rate
 
     @property
+    def task_learned(self) -> bool:
+        """At the final stage with :attr:`reported_dsr` >= CSR (LT is the first episode where it holds)."""
+        return self.at_final_stage and self.reported_dsr >= self.csr
+
+    @property
     def episodes(self) -> int:
         return self._episodes
 

@@ -41,6 +41,9 @@ class Learner(ABC):
     updates: int
     """Updates made so far (restored with the state)."""
     device: torch.device
+    config: AgentConfig
+    actor_optimizer: torch.optim.Optimizer
+    critic_optimizer: torch.optim.Optimizer
 
     @classmethod
     @abstractmethod
@@ -89,6 +92,14 @@ class Learner(ABC):
     def load_networks(self, actor: dict[str, Any], learner_state: dict[str, Any] | None) -> None:
         """Warm start: the acting network's weights ``actor`` (its target too, where there is one) and, given a
         checkpoint's ``learner_state``, the other networks and targets; optimisers and counters stay fresh."""
+
+    def scale_learning_rates(self, factor: float) -> None:
+        """Let the actor and the critics learn at ``factor`` times ``lr_actor`` and ``lr_critic`` from now on (the
+        rates live in the optimisers' state, so a resume keeps them)."""
+        rates = ((self.actor_optimizer, self.config.lr_actor), (self.critic_optimizer, self.config.lr_critic))
+        for optimizer, lr in rates:
+            for group in optimizer.param_groups:
+                group["lr"] = lr * factor
 
     def load_actor(self, weights: dict[str, Any]) -> None:
         """The acting network alone (a policy file): enough to act, not to go on learning."""

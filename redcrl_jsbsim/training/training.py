@@ -179,10 +179,13 @@ class Trainer:
         return self.finish_episode(result, r_det, stage, version)
 
     def finish_episode(self, result: EpisodeResult, r_det: float, stage: int, version: int) -> EpisodeSummary:
-        """Book a finished episode (from here or from a worker): curriculum outcome, noise schedule, count."""
+        """Book a finished episode (from here or from a worker): curriculum outcome, learning rates from LT on,
+        noise schedule, count."""
         record = self.curriculum.record(result.success)
         if record.switched:
             self.reset_curriculum_factor()
+        if self.curriculum.task_learned and self.config.late_lr_factor != 1.0:
+            self.agent.learner.scale_learning_rates(self.config.late_lr_factor)  # from LT on (setting, not scaling)
         settle_successes(self.replay, self.curriculum.r_det, self.config.stage_switch, self.success_bonus)
         self.agent.noise.end_episode()
         self.episode += 1
