@@ -157,8 +157,9 @@ class AgentConfig:
     noise_sigma: float = 0.1
     """Initial std (Gaussian, adaptive Gaussian) or the OU step sigma (stationary std sigma / sqrt(theta (2 - theta)),
     0.32 at the defaults) [1.0]."""
-    noise_sigma_min: float = 0.01
-    """Floor of the adaptive (Gaussian or OU) sigma [0.01]."""
+    noise_sigma_min: float = 0.05
+    """Floor of the adaptive (Gaussian or OU) sigma [0.01]. At 0.05 (reached after 70 episodes at the defaults) a
+    run keeps exploring after LT; with 0.01 the policies handed over scored 5 to 10 points lower (docs/results)."""
     noise_decay: float = 1.01
     """Adaptive noises: sigma /= this after every episode [1.001]."""
     noise_reset_every: int = 0
