@@ -106,9 +106,11 @@ class AgentConfig:
     # --- replay ---------------------------------------------------------------------
     replay: ReplayKind = "mfte"
     """uniform, prioritized (|TD| priorities, PER) or mfte (learning value + diversity + intrinsic value)."""
-    buffer_size: int = 100_000
+    buffer_size: int = 1_000_000
     """Transitions kept in the replay buffer; at most what fits in half of the machine's memory at
-    ``REPLAY_BYTES_PER_STEP`` (256) bytes a step."""
+    ``REPLAY_BYTES_PER_STEP`` (256) bytes a step [100000]. 10**6 keeps every transition of a 15-minute run, so the
+    early stage's episodes and threat hits stay in it (at 10**5 they were gone after about 250 episodes and the
+    validations swung; docs/defaults.md). MFTE's re-scoring cost grows with what is stored."""
     priority_exponent: float = 0.3
     """alpha of prioritized replay, P(i) = p_i^alpha / sum p^alpha (read from the old key ``alpha`` too,
     :data:`RENAMED`)."""
