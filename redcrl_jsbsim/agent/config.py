@@ -109,7 +109,7 @@ class AgentConfig:
     buffer_size: int = 1_000_000
     """Transitions kept in the replay buffer; at most what fits in half of the machine's memory at
     ``REPLAY_BYTES_PER_STEP`` (256) bytes a step [100000]. 10**6 keeps every transition of a 15-minute run, so the
-    early stage's episodes and threat hits stay in it (at 10**5 they were gone after about 250 episodes and the
+    early stage's episodes and threat hits stay in it (at 10**5 they were gone after 150-250 episodes and the
     validations swung; docs/defaults.md). MFTE's re-scoring cost grows with what is stored."""
     priority_exponent: float = 0.3
     """alpha of prioritized replay, P(i) = p_i^alpha / sum p^alpha (read from the old key ``alpha`` too,
@@ -161,7 +161,8 @@ class AgentConfig:
     0.32 at the defaults) [1.0]."""
     noise_sigma_min: float = 0.05
     """Floor of the adaptive (Gaussian or OU) sigma [0.01]. At 0.05 (reached after 70 episodes at the defaults) a
-    run keeps exploring after LT; with 0.01 the policies handed over scored 5 to 10 points lower (docs/results)."""
+    run keeps exploring after LT; on three seeds it beat 0.01 by 5 to 10 points, on all eight it is a wash
+    (docs/results)."""
     noise_decay: float = 1.01
     """Adaptive noises: sigma /= this after every episode [1.001]."""
     noise_reset_every: int = 0
