@@ -224,6 +224,11 @@ class AgentConfig:
     wider headings. LRGDE only (a plain Gymnasium env has no scenarios)."""
     mix_share: float = 0.3
     """Share of training episodes played on ``mix_scenarios`` (0 = the training scenario only)."""
+    demo_episodes: int = 0
+    """Demonstrations in the replay: before a new run's first episode the scripted guidance flies this many
+    episodes (launches as in training, the mix included; R_det the curriculum's stages in turn) and every step
+    goes into the replay; they are not training episodes (no curriculum outcome, no env steps counted, no
+    updates). 0 = off (the paper's method). training/demonstrations.py."""
     late_lr_factor: float = 1.0
     """From LT on (the first episode whose DSR against the final R_det reaches ``csr``) the actor and the critics
     learn at this times ``lr_actor`` and ``lr_critic`` (smaller steps once the task is learned). 1 = the same
@@ -324,6 +329,7 @@ INT_RANGES: dict[str, tuple[int, int]] = {
     "validation_seed": (VALIDATION_SEEDS.start, VALIDATION_SEEDS.stop - 1),
     "patience": (0, 10**6), "reselect_top": (0, 100), "reselect_episodes": (1, 500),
     "reselect_scenario_episodes": (1, 500), "reselect_seed": (VALIDATION_SEEDS.start, VALIDATION_SEEDS.stop - 1),
+    "demo_episodes": (0, 100_000),
 }
 #: Float fields: (low, high, low is exclusive). All must be finite.
 FLOAT_RANGES: dict[str, tuple[float, float, bool]] = {

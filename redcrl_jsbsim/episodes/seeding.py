@@ -10,6 +10,7 @@ purpose             spawn_key                   stream
 :data:`AGENT`       ``(1,)``                    the agent's network init, learner and noise streams
 :data:`WORKERS`     ``(2, n)``, ``(2, n, k)``   rollout worker start ``n``; the env seed of its episode ``k``
 :data:`REPLAY`      ``(3,)``                    the replay sampler's Generator
+:data:`DEMOS`       ``(5, k)``                  env seed of demonstration ``k`` (``demo_episodes``)
 ==================  ==========================  =====================================================
 
 Which scenario a training episode plays (``mix_scenarios``, ``mix_share``) is :func:`mix_draw` of its env seed,
@@ -33,14 +34,16 @@ import numpy as np
 
 from redcrl_jsbsim.agent.config import VALIDATION_SEEDS
 
-__all__ = ["AGENT", "EPISODES", "LEGACY_SCHEME", "MIX", "REPLAY", "SCHEME", "SCHEMES", "VALIDATION_SEEDS",
-           "WORKERS", "agent_seeds", "episode_seed", "mix_draw", "replay_seeds", "validation_seeds",
+__all__ = ["AGENT", "DEMOS", "EPISODES", "LEGACY_SCHEME", "MIX", "REPLAY", "SCHEME", "SCHEMES", "VALIDATION_SEEDS",
+           "WORKERS", "agent_seeds", "demo_seed", "episode_seed", "mix_draw", "replay_seeds", "validation_seeds",
            "worker_episode_seed", "worker_seeds"]
 
 EPISODES, AGENT, WORKERS, REPLAY = 0, 1, 2, 3
 """First spawn-key word of each purpose (scheme 2)."""
 MIX = 4
 """Spawn key of :func:`mix_draw` under an episode's env seed."""
+DEMOS = 5
+"""First spawn-key word of the demonstrations' env seeds (scheme 2; :func:`demo_seed`)."""
 SCHEME = 2
 """The seeding scheme of new runs, stored in the checkpoint as ``run.seeding``."""
 LEGACY_SCHEME = 1
@@ -56,6 +59,11 @@ def episode_seed(seed: int, episode: int, scheme: int = SCHEME) -> int:
     """The env seed of in-process training episode ``episode`` (0-based) of run ``seed``."""
     seeds = np.random.SeedSequence([seed, episode]) if scheme == LEGACY_SCHEME else _child(seed, EPISODES, episode)
     return int(seeds.generate_state(1)[0])
+
+
+def demo_seed(seed: int, k: int) -> int:
+    """The env seed of demonstration ``k`` (0-based) of run ``seed`` (:mod:`~redcrl_jsbsim.training.demonstrations`)."""
+    return int(_child(seed, DEMOS, k).generate_state(1)[0])
 
 
 def agent_seeds(seed: int, scheme: int = SCHEME) -> np.random.SeedSequence:

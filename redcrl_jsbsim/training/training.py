@@ -51,6 +51,7 @@ from redcrl_jsbsim.agent.td3 import UpdateResult
 from redcrl_jsbsim.atomic import write_atomically
 from redcrl_jsbsim.stopping import Graceful
 from redcrl_jsbsim.errors import ConfigError
+from redcrl_jsbsim.training.demonstrations import demonstrations_due, fill_with_demonstrations
 from redcrl_jsbsim.training.in_process import InProcessLearning
 from redcrl_jsbsim.env.contract import adapter_for
 from redcrl_jsbsim.episodes.rollout import EpisodeObserver, EpisodeResult, EpisodeStart, env_for, run_episode
@@ -147,6 +148,11 @@ class Trainer:
         self.replay.add(obs, action, reward, next_obs, terminated, truncated, success_distance_m=success_distance_m)
         self.env_steps += 1
         self.learn()
+
+    def store_demonstration_step(self, obs: np.ndarray, action: np.ndarray, reward: float, next_obs: np.ndarray,
+                                 terminated: bool, truncated: bool, success_distance_m: float | None) -> None:
+        """Store one step of a demonstration (:mod:`~redcrl_jsbsim.training.demonstrations`): replay only."""
+        self.replay.add(obs, action, reward, next_obs, terminated, truncated, success_distance_m=success_distance_m)
 
     def store_episode(self, obs: np.ndarray, actions: np.ndarray, rewards: np.ndarray, terminated: bool,
                       truncated: bool, success_distance_m: float | None) -> None:
@@ -338,6 +344,8 @@ def train(trainer: Trainer, run: RunDir, episodes: int, progress: bool = True, m
     last_updates, last_wall = trainer.updates, trainer.wall_s
     try:
         with Graceful(trainer, tqdm.write, "finishing this episode, then writing a checkpoint"):
+            if demonstrations_due(trainer):
+                fill_with_demonstrations(trainer, tqdm.write)
             if validation is not None:
                 validation.step(events)  # a resumed run plays the validation in flight at its checkpoint again
             while not trainer.validation.stopped:
