@@ -9,8 +9,8 @@ import torch
 
 from redcrl_jsbsim.agent.agent import Agent
 from redcrl_jsbsim.agent.presets import make_config
-from redcrl_jsbsim.episodes.seeding import (LEGACY_SCHEME, SCHEME, VALIDATION_SEEDS, agent_seeds, episode_seed,
-                                          replay_seeds, validation_seeds, worker_episode_seed, worker_seeds)
+from redcrl_jsbsim.episodes.seeding import (LEGACY_SCHEME, SCHEME, VALIDATION_SEEDS, agent_seeds, demo_seed,
+                                          episode_seed, replay_seeds, validation_seeds, worker_episode_seed, worker_seeds)
 from agent_support import SMALL
 
 SEEDS = (0, 5, 11, 2**63 - 1)
@@ -46,7 +46,8 @@ def test_no_two_streams_of_a_run_share_a_seed(seed: int) -> None:
     for start in range(4):
         words.append(int(worker_seeds(seed, start).generate_state(1)[0]))
         words += [worker_episode_seed(seed, start, k) for k in range(200)]
-    assert len(set(words)) == len(words) == 4 + 2000 + 4 * 201
+    words += [demo_seed(seed, k) for k in range(500)]
+    assert len(set(words)) == len(words) == 4 + 2000 + 4 * 201 + 500
 
 
 def test_the_legacy_scheme_is_the_one_runs_used_before() -> None:
@@ -70,6 +71,7 @@ def test_validation_seeds_are_disjoint_from_every_other_stream(seed: int) -> Non
     training = {episode_seed(seed, e) for e in range(5000)}
     training |= {episode_seed(seed, e, LEGACY_SCHEME) for e in range(2000)}
     training |= {worker_episode_seed(seed, start, k) for start in range(8) for k in range(500)}
+    training |= {demo_seed(seed, k) for k in range(1000)}  # demonstrations (demo_episodes)
     streams = {*agent_seeds(seed).generate_state(3).tolist(), int(replay_seeds(seed).generate_state(1)[0])}
     assert not validation & (training | streams)
     for tests in (range(1000, 1100), range(2000, 2150), range(5000, 5020)):

@@ -218,6 +218,8 @@ def test_early_stop_after_patience(tmp_path: Path, capsys: pytest.CaptureFixture
     (["--set", "mix_share=1.5"], "mix_share"),
     (["--set", "late_lr_factor=0"], "late_lr_factor"),
     (["--set", "late_lr_factor=1.5"], "late_lr_factor"),
+    (["--set", "demo_episodes=-1"], "demo_episodes"),
+    (["--set", "demo_episodes=2.5"], "demo_episodes"),
     (["--set", "mix_share=0.5", "--set", "mix_scenarios=[no_such_scenario]"], "mix_scenarios"),
 ])
 def test_bad_validation_values_exit_2_with_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str],
