@@ -23,8 +23,12 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from redcrl_jsbsim.episodes.evaluation import EvaluationSummary  # noqa: E402
+from redcrl_jsbsim.experiments.per_run import TEST_SCENARIOS, TEST_SEED  # noqa: E402
+from redcrl_jsbsim.experiments.per_run_table import sr_cell  # noqa: E402
+from redcrl_jsbsim.training.validation import CANDIDATES_DIR  # noqa: E402
+
 POOLS = (1, 3, 6, 10)
-SCENARIOS = ("lrgde_quick", "lrgde_default")
 HERE = Path(__file__).parent
 
 
@@ -42,41 +46,38 @@ def candidates(run: Path) -> tuple[list[int], dict[int, float]]:
 
 def chosen(order: list[int], score: dict[int, float], k: int) -> int:
     """What the re-validation chooses among the first k: the highest score, the first of equals."""
-    return max(order[:k], key=lambda e: (score[e], -order.index(e)))
+    return max(order[:k], key=score.__getitem__)  # max keeps the first of equals
 
 
-def test(run: Path, episode: int, scenario: str) -> dict:
+def test(run: Path, episode: int, scenario: str) -> EvaluationSummary:
     """The snapshot's test summary (evaluated once, then read back)."""
     out = run / "pool_tests" / f"episode_{episode:06d}_{scenario}"
     if not (out / "summary.json").is_file():
-        subprocess.run([sys.executable, "evaluate.py", "--checkpoint", str(run / "ckpt" / "candidates"
+        subprocess.run([sys.executable, "evaluate.py", "--checkpoint", str(run / "ckpt" / CANDIDATES_DIR
                         / f"episode_{episode:06d}.pt"), "--scenario", scenario, "--episodes", "100", "--seed",
-                        "1000", "--workers", "2", "--no-progress", "--out", str(out)], check=True,
+                        str(TEST_SEED), "--workers", "2", "--no-progress", "--out", str(out)], check=True,
                        stdout=subprocess.DEVNULL)
-    return json.loads((out / "summary.json").read_text())
-
-
-def reasons(summary: dict) -> str:
-    return ", ".join(f"{k.replace('_', ' ')} {v}" for k, v in sorted(summary["reasons"].items())) or "none"
+    kept = json.loads((out / "summary.json").read_text())
+    return EvaluationSummary(**{k: kept[k] for k in EvaluationSummary._fields})
 
 
 def main(runs: list[str]) -> None:
     lines = ["| run | pool (`reselect_top`) | chosen snapshot (episode) | its re-validation score | "
              "test `lrgde_quick` | test `lrgde_default` |", "|---|---|---|---|---|---|"]
-    fig, axes = plt.subplots(1, len(SCENARIOS), figsize=(9, 3.6), sharey=True)
+    fig, axes = plt.subplots(1, len(TEST_SCENARIOS), figsize=(9, 3.6), sharey=True)
     for run in map(Path, runs):
         order, score = candidates(run)
-        rates = {s: [] for s in SCENARIOS}
+        rates = {s: [] for s in TEST_SCENARIOS}
         for k in POOLS:
             episode = chosen(order, score, k)
-            sums = [test(run, episode, s) for s in SCENARIOS]
-            for s, summary in zip(SCENARIOS, sums):
-                rates[s].append(100 * summary["success_rate"])
-            cells = [f"{100 * t['success_rate']:.0f} % ({reasons(t)})" for t in sums]
+            sums = [test(run, episode, s) for s in TEST_SCENARIOS]
+            for s, summary in zip(TEST_SCENARIOS, sums):
+                rates[s].append(100 * summary.success_rate)
+            cells = [sr_cell(t) for t in sums]
             lines.append(f"| {run.name} | {k} | {episode} | {100 * score[episode]:.1f} % | " + " | ".join(cells) + " |")
-        for ax, s in zip(axes, SCENARIOS):
+        for ax, s in zip(axes, TEST_SCENARIOS):
             ax.plot(POOLS, rates[s], marker="o", label=run.name)
-    for ax, s, target in zip(axes, SCENARIOS, (91, 95)):
+    for ax, s, target in zip(axes, TEST_SCENARIOS, (91, 95)):
         ax.axhline(target, color="grey", ls="--", lw=1)
         ax.set(title=f"test {s} (100 episodes)", xlabel="candidates re-validated (reselect_top)", xticks=POOLS)
     axes[0].set_ylabel("success rate (%)")
