@@ -234,6 +234,14 @@ class AgentConfig:
     learn at this times ``lr_actor`` and ``lr_critic`` (smaller steps once the task is learned). 1 = the same
     rates throughout."""
 
+    time_cost: float = 0.0
+    """A cost per decision c taken off every reward the learner stores (its own, its workers' and the
+    demonstrations' steps): an episode that circles until the time limit then costs about c / (1 - gamma), where
+    the paper's reward charges it little. A terminated step that is not a success also pays c gamma / (1 - gamma),
+    the cost of the time it leaves, so that leaving the zone or hitting a threat is never a way to stop paying.
+    The env's reward, the returns in episodes.csv and every metric stay the paper's. 0 = off (the paper's
+    method)."""
+
     @property
     def window(self) -> int:
         """Steps per stored/acted window: N_o for recurrent networks, 1 for MLPs (they read the current step only)."""
@@ -343,7 +351,7 @@ FLOAT_RANGES: dict[str, tuple[float, float, bool]] = {
     "noise_sigma_min": (0.0, 10.0, False), "ou_theta": (0.0, 1.0, False), "mfte_k1": (0.0, 1e3, False),
     "mfte_k2": (0.0, 1e3, False), "mfte_lambda": (0.0, 1e3, False), "mfte_lambda_final": (0.0, 1e3, False),
     "early_stop_sr": (0.0, 1.0, True), "actor_ema_tau": (0.0, 1.0, False), "mix_share": (0.0, 1.0, False),
-    "late_lr_factor": (0.0, 1.0, True),
+    "late_lr_factor": (0.0, 1.0, True), "time_cost": (0.0, 1.0, False),
 }
 #: Fields whose rule is not a plain range: the text their error message gives as expected.
 RULES: dict[str, str] = {
@@ -425,6 +433,9 @@ def validate(config: AgentConfig, source: str | Path | None = None) -> None:
     if not config.validate_every and (config.early_stop_sr is not None or config.patience):
         raise ConfigError(source, "early_stop_sr" if config.early_stop_sr is not None else "patience",
                           "left unset with validate_every 0 (early stopping decides on validations)")
+    if config.time_cost and config.gamma is not None and config.gamma >= 1.0:
+        raise ConfigError(source, "time_cost", "0 with gamma 1 (a terminated step pays c gamma / (1 - gamma)), "
+                          f"got {config.time_cost}")
     if config.batch_size > config.buffer_size:
         raise ConfigError(source, "batch_size", f"at most buffer_size ({config.buffer_size}), got {config.batch_size}")
     memory = physical_memory_bytes()

@@ -145,6 +145,7 @@ class Trainer:
     def store_step(self, obs: np.ndarray, action: np.ndarray, reward: float, next_obs: np.ndarray, terminated: bool,
                    truncated: bool, success_distance_m: float | None) -> None:
         """Store one in-process step, count it and make the updates due on it."""
+        reward -= self.step_cost(terminated, success_distance_m)
         self.replay.add(obs, action, reward, next_obs, terminated, truncated, success_distance_m=success_distance_m)
         self.env_steps += 1
         self.learn()
@@ -152,13 +153,26 @@ class Trainer:
     def store_demonstration_step(self, obs: np.ndarray, action: np.ndarray, reward: float, next_obs: np.ndarray,
                                  terminated: bool, truncated: bool, success_distance_m: float | None) -> None:
         """Store one step of a demonstration (:mod:`~redcrl_jsbsim.training.demonstrations`): replay only."""
+        reward -= self.step_cost(terminated, success_distance_m)
         self.replay.add(obs, action, reward, next_obs, terminated, truncated, success_distance_m=success_distance_m)
 
     def store_episode(self, obs: np.ndarray, actions: np.ndarray, rewards: np.ndarray, terminated: bool,
                       truncated: bool, success_distance_m: float | None) -> None:
         """Store a whole episode played elsewhere (a worker's) and count its steps; no updates."""
-        self.replay.add_episode(obs, actions, rewards, terminated, truncated, success_distance_m=success_distance_m)
+        costs = np.full(len(rewards), self.config.time_cost)
+        costs[-1] = self.step_cost(terminated, success_distance_m)
+        self.replay.add_episode(obs, actions, rewards - costs, terminated, truncated,
+                                success_distance_m=success_distance_m)
         self.env_steps += len(actions)
+
+    def step_cost(self, terminated: bool, success_distance_m: float | None) -> float:
+        """What the learner takes off a step's reward (``time_cost``, 0 by default): the cost per decision, and on a
+        terminated step that is not a success also the cost of all the time it leaves, c gamma / (1 - gamma), so
+        that ending an episode early (leaving the zone, a threat) saves nothing of it."""
+        c = self.config.time_cost
+        if terminated and success_distance_m is None and c:
+            return c + c * self.config.gamma / (1.0 - self.config.gamma)
+        return c
 
     def add_wall_time(self, seconds: float) -> None:
         """Count ``seconds`` (a feed's or a validation's wait) as training wall time."""
