@@ -86,7 +86,6 @@ def test_no_cost_stores_the_envs_rewards_bit_for_bit() -> None:
         trainer.close()
 
 
-
 @pytest.mark.parametrize("store", ["store_step", "store_demonstration_step"])
 def test_a_single_step_ending_in_a_threat_pays_for_the_time_it_leaves(store: str) -> None:
     config = make_config("redcrl", {**NO_UPDATES, "time_cost": 0.5})
